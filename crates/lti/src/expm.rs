@@ -1,0 +1,102 @@
+//! Matrix exponentials and the augmented (Van Loan) exponentials used for step-invariant
+//! discretization.
+//!
+//! * e^{AT} comes from nalgebra's scaling-and-squaring Padé algorithm (Al-Mohy & Higham 2009).
+//! * `∫₀ᵀ e^{Aτ} dτ B` and e^{AT} are read off one block exponential (Van Loan 1978),
+//!   `exp([[A, B], [0, 0]] T) = [[e^{AT}, ∫₀ᵀ e^{Aτ}dτ B], [0, I]]`,
+//!   which stays accurate for singular A and for T from 1e-15 to 1e2: nothing is formed by
+//!   subtracting I from e^{AT} (DESIGN.md, numerical rules).
+//! * `e^{AT} − I = A ∫₀ᵀ e^{Aτ} dτ` is formed as that product (a φ-function form: T·A·φ₁(AT)),
+//!   so it does not cancel for tiny T.
+//!
+//! The block construction and the B-scaling are written here by hand; no crate offers them.
+
+use crate::linalg::{check_finite, check_square, norm_1};
+use crate::{LtiError, Mat, Result};
+
+/// e^{M} of a finite square matrix.
+pub fn expm(m: &Mat) -> Result<Mat> {
+    let n = check_square("matrix exponential", m)?;
+    if n == 0 {
+        return Ok(Mat::zeros(0, 0));
+    }
+    check_finite("matrix exponential", m)?;
+    let e = m.exp();
+    if e.iter().all(|x| x.is_finite()) {
+        Ok(e)
+    } else {
+        Err(LtiError::Invalid(
+            "matrix exponential overflows (‖A·T‖ too large)".into(),
+        ))
+    }
+}
+
+/// e^{A t} for a finite `t`.
+pub fn expm_t(a: &Mat, t: f64) -> Result<Mat> {
+    if !t.is_finite() {
+        return Err(LtiError::NonFinite {
+            what: "time argument of e^{At}".into(),
+        });
+    }
+    expm(&(a * t))
+}
+
+/// Step-invariant (ZOH) matrices of (2.2): `(e^{AT}, ∫₀ᵀ e^{Aτ} dτ B)` from one Van Loan block
+/// exponential. `T` may be any finite value ≥ 0; A may be singular.
+///
+/// B is scaled to the norm of A before the block exponential so that a large ‖B‖ does not force
+/// extra squarings (Γ is linear in B, so the scale is undone exactly afterwards).
+pub fn zoh_pair(a: &Mat, b: &Mat, t: f64) -> Result<(Mat, Mat)> {
+    let n = check_square("A", a)?;
+    if b.nrows() != n {
+        return Err(LtiError::dim(
+            "B",
+            format!("{n} rows"),
+            format!("{}", b.nrows()),
+        ));
+    }
+    if !(t.is_finite() && t >= 0.0) {
+        return Err(LtiError::InvalidSampleTime(t));
+    }
+    let m = b.ncols();
+    if n == 0 {
+        return Ok((Mat::zeros(0, 0), Mat::zeros(0, m)));
+    }
+    check_finite("A", a)?;
+    check_finite("B", b)?;
+    let na = norm_1(a);
+    let nb = norm_1(b);
+    let scale = if nb > 0.0 {
+        if na > 0.0 {
+            nb / na
+        } else {
+            nb
+        }
+    } else {
+        1.0
+    };
+    let mut blk = Mat::zeros(n + m, n + m);
+    blk.view_mut((0, 0), (n, n)).copy_from(&(a * t));
+    blk.view_mut((0, n), (n, m)).copy_from(&(b * (t / scale)));
+    let e = expm(&blk)?;
+    let phi = e.view((0, 0), (n, n)).into_owned();
+    let gamma = e.view((0, n), (n, m)).into_owned() * scale;
+    Ok((phi, gamma))
+}
+
+/// `∫₀ᵀ e^{Aτ} dτ` (= T·φ₁(AT)), accurate for tiny T and singular A.
+pub fn integral_expm(a: &Mat, t: f64) -> Result<Mat> {
+    let n = check_square("A", a)?;
+    Ok(zoh_pair(a, &Mat::identity(n, n), t)?.1)
+}
+
+/// `e^{AT} − I`, formed as `A ∫₀ᵀ e^{Aτ} dτ` without subtraction (no cancellation for tiny T).
+pub fn expm_minus_identity(a: &Mat, t: f64) -> Result<Mat> {
+    Ok(a * integral_expm(a, t)?)
+}
+
+/// `A⁻¹(e^{AT} − I) B`, the input matrix of (3.8) and (3.9), formed as `∫₀ᵀ e^{Aτ} dτ B`, which
+/// equals it for invertible A and remains defined for singular A.
+pub fn zoh_input_matrix(a: &Mat, b: &Mat, t: f64) -> Result<Mat> {
+    Ok(zoh_pair(a, b, t)?.1)
+}
