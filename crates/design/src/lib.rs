@@ -1,1 +1,16 @@
-//! (crate under construction)
+//! # l1sd-design — design and verification of l1sd controllers
+//!
+//! From a plant, desired dynamics M(s), a filter C(s) and a sampling time, build the parameters
+//! of the sampled-data L1 output-feedback controller of Chapter 3 ((3.7)–(3.13)), check the
+//! stability conditions (3.20)–(3.22) and compute the performance bounds (3.25)–(3.37) as
+//! functions of Ts, including a search for the largest Ts the theory certifies.
+//!
+//! Data flows one way: model tables ([`model`]) → [`sd_l1::SdL1Problem`] →
+//! [`sd_l1::SdL1Design`] (controller parameters for `l1sd-runtime`) and
+//! [`sd_l1::CheckReport`] (the verdict). The design never depends on the simulator.
+
+pub mod error;
+pub mod model;
+pub mod sd_l1;
+
+pub use error::DesignError;

@@ -1,1 +1,66 @@
-fn main() {}
+//! Benchmarks of the LTI core on the F-16 lateral plant (3.4.1) and a fixed random stable
+//! 10-state 3×3 system: ZOH, transmission zeros, L1 and H2 norms.
+
+use criterion::{criterion_group, criterion_main, Criterion};
+use l1sd_lti::discretize::zoh;
+use l1sd_lti::norms::{h2::h2_norm, l1::l1_norm};
+use l1sd_lti::zeros::transmission_zeros;
+use l1sd_lti::{Mat, StateSpace};
+use std::hint::black_box;
+
+fn f16_lateral() -> StateSpace {
+    StateSpace::new_strictly_proper(
+        Mat::from_row_slice(
+            4,
+            4,
+            &[
+                -0.3320, 0.064, 0.0364, -0.9917, 0.0, 0.0, 1.0, 0.0393, -30.6490, 0.0, -3.6784,
+                0.6646, 8.5395, 0.0, -0.0254, -0.4764,
+            ],
+        ),
+        Mat::from_row_slice(4, 2, &[0.0, 0.0, 0.0, 0.0, -0.7331, 0.1315, -0.0319, -0.0620]),
+        Mat::from_row_slice(2, 4, &[1.0, 0.0, 0.0, 0.0, 0.0, 1.0, 0.0, 0.0]),
+    )
+    .expect("valid model")
+}
+
+/// A fixed stable 10-state 3×3 system: A = S − (RRᵀ/10 + 0.1 I) with S skew, entries from a
+/// linear congruential sequence (deterministic, no RNG dependency).
+pub fn random_10x3() -> StateSpace {
+    let mut state: u64 = 0x2545_f491_4f6c_dd1d;
+    let mut next = || {
+        state = state
+            .wrapping_mul(6364136223846793005)
+            .wrapping_add(1442695040888963407);
+        ((state >> 11) as f64 / (1u64 << 53) as f64) * 2.0 - 1.0
+    };
+    let n = 10;
+    let r = Mat::from_fn(n, n, |_, _| next());
+    let s0 = Mat::from_fn(n, n, |_, _| next());
+    let skew = (&s0 - s0.transpose()) * 1.5;
+    let a = skew - (&r * r.transpose()) / 10.0 - Mat::identity(n, n) * 0.1;
+    let b = Mat::from_fn(n, 3, |_, _| next());
+    let c = Mat::from_fn(3, n, |_, _| next());
+    StateSpace::new_strictly_proper(a, b, c).expect("valid model")
+}
+
+fn benches(c: &mut Criterion) {
+    let systems = [("f16_lateral", f16_lateral()), ("random_10x3x3", random_10x3())];
+    for (name, sys) in &systems {
+        c.bench_function(&format!("zoh/{name}"), |b| {
+            b.iter(|| zoh(black_box(sys), 0.01).expect("zoh"))
+        });
+        c.bench_function(&format!("transmission_zeros/{name}"), |b| {
+            b.iter(|| transmission_zeros(black_box(sys)).expect("zeros"))
+        });
+        c.bench_function(&format!("l1_norm/{name}"), |b| {
+            b.iter(|| l1_norm(black_box(sys)).expect("l1"))
+        });
+        c.bench_function(&format!("h2_norm/{name}"), |b| {
+            b.iter(|| h2_norm(black_box(sys)).expect("h2"))
+        });
+    }
+}
+
+criterion_group!(lti, benches);
+criterion_main!(lti);

@@ -114,3 +114,97 @@ pub fn is_pathological(sys: &StateSpace, ts: f64) -> Result<bool> {
 pub fn discrete_domain(ts: f64) -> Result<Domain> {
     Ok(Domain::Discrete { ts: check_ts(ts)? })
 }
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    fn sys2() -> StateSpace {
+        StateSpace::new(
+            Mat::from_row_slice(2, 2, &[0.0, 1.0, -4.0, -0.4]),
+            Mat::from_row_slice(2, 1, &[0.0, 4.0]),
+            Mat::from_row_slice(1, 2, &[1.0, 0.0]),
+            Mat::zeros(1, 1),
+        )
+        .unwrap()
+    }
+
+    #[test]
+    fn zoh_of_first_order_closed_form() {
+        let a = 3.0;
+        let s = StateSpace::new(
+            Mat::from_element(1, 1, -a),
+            Mat::from_element(1, 1, 2.0),
+            Mat::from_element(1, 1, 1.0),
+            Mat::zeros(1, 1),
+        )
+        .unwrap();
+        let d = zoh(&s, 0.1).unwrap();
+        assert!((d.a()[(0, 0)] - (-0.3f64).exp()).abs() < 1e-15);
+        assert!((d.b()[(0, 0)] - 2.0 * (-(-0.3f64).exp_m1()) / a).abs() < 1e-15);
+        assert_eq!(d.ts(), Some(0.1));
+    }
+
+    #[test]
+    fn lift_with_n1_is_zoh_and_blocks_are_samples() {
+        let s = sys2();
+        let z = zoh(&s, 0.05).unwrap();
+        let l1 = lift(&s, 0.05, 1).unwrap();
+        assert_eq!(l1, z);
+        let l3 = lift(&s, 0.06, 3).unwrap();
+        assert_eq!(l3.outputs(), 3);
+        // Block row i: C A^i with A = e^{A_c T/N} (5.11)–(5.12).
+        let zf = zoh(&s, 0.02).unwrap();
+        let a2 = zf.a() * zf.a();
+        let c2 = s.c() * &a2;
+        assert!((l3.c().row(2) - c2.row(0)).norm() < 1e-14);
+        // D̄ block 2: C (B + AB).
+        let d2 = s.c() * (zf.b() + zf.a() * zf.b());
+        assert!((l3.d()[(2, 0)] - d2[(0, 0)]).abs() < 1e-14);
+        assert!(lift(&s, 0.06, 0).is_err());
+    }
+
+    #[test]
+    fn euler_and_tustin() {
+        let s = sys2();
+        let e = euler(&s, 0.01).unwrap();
+        assert!((e.a()[(1, 0)] - (-0.04)).abs() < 1e-15);
+        assert!((e.b()[(1, 0)] - 0.04).abs() < 1e-15);
+        // Tustin preserves the DC gain (z = 1 ↔ s = 0).
+        let t = tustin(&s, 0.1).unwrap();
+        let g0 = s.dc_gain().unwrap()[(0, 0)];
+        let g1 = t.dc_gain().unwrap()[(0, 0)];
+        assert!((g0 - g1).abs() < 1e-12);
+        // and maps poles by z = (1 + sT/2)/(1 − sT/2).
+        let p = s.poles().unwrap();
+        let pz = t.poles().unwrap();
+        for z in p.iter().map(|&l| (1.0 + l * 0.05) / (1.0 - l * 0.05)) {
+            assert!(pz.iter().any(|w| (w - z).norm() < 1e-12));
+        }
+    }
+
+    #[test]
+    fn pathological_sampling_detected() {
+        // Poles ±2j: ω_s = 2π/T is pathological when 4 = k ω_s, i.e. T = kπ/2.
+        let s = StateSpace::new(
+            Mat::from_row_slice(2, 2, &[0.0, 2.0, -2.0, 0.0]),
+            Mat::from_row_slice(2, 1, &[0.0, 1.0]),
+            Mat::from_row_slice(1, 2, &[1.0, 0.0]),
+            Mat::zeros(1, 1),
+        )
+        .unwrap();
+        assert!(is_pathological(&s, std::f64::consts::FRAC_PI_2).unwrap());
+        assert!(is_pathological(&s, std::f64::consts::PI).unwrap());
+        assert!(!is_pathological(&s, 1.0).unwrap());
+        assert!(!is_pathological(&sys2(), 0.1).unwrap());
+    }
+
+    #[test]
+    fn domain_errors() {
+        let d = zoh(&sys2(), 0.1).unwrap();
+        assert!(zoh(&d, 0.1).is_err());
+        assert!(zoh(&sys2(), 0.0).is_err());
+        assert!(zoh(&sys2(), f64::NAN).is_err());
+        assert!(tustin(&sys2(), -1.0).is_err());
+    }
+}

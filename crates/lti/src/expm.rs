@@ -100,3 +100,74 @@ pub fn expm_minus_identity(a: &Mat, t: f64) -> Result<Mat> {
 pub fn zoh_input_matrix(a: &Mat, b: &Mat, t: f64) -> Result<Mat> {
     Ok(zoh_pair(a, b, t)?.1)
 }
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    /// A = V diag(λ) V⁻¹ with a well-conditioned V: exact references by expm1.
+    fn diag_case() -> (Mat, Mat, [f64; 3]) {
+        let v = Mat::from_row_slice(3, 3, &[1.0, 0.2, 0.0, 0.1, 1.0, 0.3, 0.0, -0.2, 1.0]);
+        let lam = [-0.2, -3.0, -15000.0];
+        let a = &v * Mat::from_diagonal(&nalgebra::DVector::from_row_slice(&lam)) * v.clone().try_inverse().unwrap();
+        (a, v, lam)
+    }
+
+    fn rel(a: &Mat, b: &Mat) -> f64 {
+        (a - b).norm() / b.norm()
+    }
+
+    #[test]
+    fn zoh_pair_matches_closed_form_from_1e_minus_15_to_1e2() {
+        let (a, v, lam) = diag_case();
+        let vi = v.clone().try_inverse().unwrap();
+        let b = Mat::from_row_slice(3, 2, &[1.0, 0.0, 0.5, 1.0, -1.0, 2.0]);
+        for &t in &[1e-15, 1e-12, 1e-9, 1e-7, 1e-4, 1e-2, 1.0, 10.0, 100.0] {
+            let (phi, gam) = zoh_pair(&a, &b, t).unwrap();
+            let e = nalgebra::DVector::from_iterator(3, lam.iter().map(|l| (l * t).exp()));
+            // ∫₀ᵀ e^{λτ}dτ = expm1(λT)/λ, evaluated without cancellation.
+            let g = nalgebra::DVector::from_iterator(3, lam.iter().map(|l| (l * t).exp_m1() / l));
+            let phi_ref = &v * Mat::from_diagonal(&e) * &vi;
+            let gam_ref = &v * Mat::from_diagonal(&g) * &vi * &b;
+            assert!(rel(&phi, &phi_ref) < 1e-10, "Φ at T = {t}: {}", rel(&phi, &phi_ref));
+            assert!(rel(&gam, &gam_ref) < 1e-10, "Γ at T = {t}: {}", rel(&gam, &gam_ref));
+            let em1 = expm_minus_identity(&a, t).unwrap();
+            let em1_ref = &v * Mat::from_diagonal(&nalgebra::DVector::from_iterator(3, lam.iter().map(|l| (l * t).exp_m1()))) * &vi;
+            assert!(rel(&em1, &em1_ref) < 1e-10, "e^AT − I at T = {t}: {}", rel(&em1, &em1_ref));
+        }
+    }
+
+    #[test]
+    fn singular_a_integrator_chain() {
+        // ẋ1 = x2, ẋ2 = u: Φ = [[1, T], [0, 1]], Γ = [T²/2; T].
+        let a = Mat::from_row_slice(2, 2, &[0.0, 1.0, 0.0, 0.0]);
+        let b = Mat::from_row_slice(2, 1, &[0.0, 1.0]);
+        for &t in &[1e-15, 1e-7, 0.5, 30.0] {
+            let (phi, gam) = zoh_pair(&a, &b, t).unwrap();
+            assert!((phi[(0, 1)] - t).abs() <= 1e-14 * t);
+            assert!((gam[(0, 0)] - t * t / 2.0).abs() <= 1e-14 * t * t);
+            assert!((gam[(1, 0)] - t).abs() <= 1e-14 * t);
+        }
+    }
+
+    #[test]
+    fn rotation_exponential() {
+        let w = 2.0;
+        let a = Mat::from_row_slice(2, 2, &[0.0, w, -w, 0.0]);
+        let e = expm_t(&a, 0.7).unwrap();
+        let (c, s) = ((w * 0.7).cos(), (w * 0.7).sin());
+        assert!(rel(&e, &Mat::from_row_slice(2, 2, &[c, s, -s, c])) < 1e-14);
+    }
+
+    #[test]
+    fn errors_not_panics() {
+        let mut a = Mat::identity(2, 2);
+        a[(0, 1)] = f64::NAN;
+        assert!(expm(&a).is_err());
+        assert!(expm(&Mat::zeros(2, 3)).is_err());
+        assert!(zoh_pair(&Mat::identity(2, 2), &Mat::zeros(3, 1), 0.1).is_err());
+        assert!(zoh_pair(&Mat::identity(2, 2), &Mat::zeros(2, 1), -1.0).is_err());
+        assert!(expm(&(Mat::identity(2, 2) * 1e6)).is_err());
+        assert_eq!(expm(&Mat::zeros(0, 0)).unwrap().nrows(), 0);
+    }
+}

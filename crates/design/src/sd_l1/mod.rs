@@ -1,0 +1,22 @@
+//! The sampled-data L1 output-feedback controller of Chapter 3.
+//!
+//! * [`problem`] — the design inputs: plant (3.1), desired dynamics (Assumption 3.2), filter C(s),
+//!   F, Q and the uncertainty bounds of Assumption 3.1;
+//! * [`design`] — the controller of (3.7)–(3.13) for a given Ts;
+//! * [`transfer`] — the transfer matrices of (3.15)–(3.16);
+//! * [`conditions`] — (3.18), (3.20)–(3.23) and the Ts-independent L1 norms of (3.29);
+//! * [`bounds`] — the Ts-dependent functions (3.25)–(3.35) and the inequalities (3.37);
+//! * [`report`] — the verdict as a serializable report, and the Ts search.
+
+pub mod bounds;
+pub mod conditions;
+pub mod design;
+pub mod problem;
+pub mod report;
+pub mod transfer;
+
+pub use bounds::TsBounds;
+pub use conditions::Conditions;
+pub use design::{SdL1Design, Structure};
+pub use problem::{Bounds, Desired, SdL1Problem, SqrtChoice};
+pub use report::{check, search_ts, CheckReport, TsSearch};

@@ -1,0 +1,263 @@
+//! The verdict of Chapter 3 as a serializable report, and the search for the largest sampling
+//! time that (3.37) certifies.
+
+use super::bounds::TsBounds;
+use super::conditions::{Conditions, L1Norms};
+use super::design::Structure;
+use super::problem::SdL1Problem;
+use crate::error::DesignError;
+use l1sd_lti::Complex64;
+use serde::Serialize;
+
+/// A complex number in JSON: `{ "re": …, "im": … }`.
+#[derive(Debug, Clone, Copy, PartialEq, Serialize)]
+pub struct Cplx {
+    /// Real part.
+    pub re: f64,
+    /// Imaginary part.
+    pub im: f64,
+}
+
+impl From<Complex64> for Cplx {
+    fn from(z: Complex64) -> Self {
+        Cplx { re: z.re, im: z.im }
+    }
+}
+
+/// A violated condition: its equation number and both sides.
+#[derive(Debug, Clone, PartialEq, Serialize)]
+pub struct Violation {
+    /// Equation number, e.g. `"(3.22)"`.
+    pub equation: String,
+    /// Left-hand side (None = infinite / undefined).
+    pub lhs: Option<f64>,
+    /// Right-hand side (None = undefined).
+    pub rhs: Option<f64>,
+    /// Human-readable statement.
+    pub message: String,
+}
+
+/// The full report of `l1sd check` (field names are stable; see docs/cli.md).
+#[derive(Debug, Clone, Serialize)]
+pub struct CheckReport {
+    /// Sampling time checked.
+    pub ts: f64,
+    /// (3.20) H1 stable.
+    pub h1_stable: bool,
+    /// Poles of H1.
+    pub h1_poles: Vec<Cplx>,
+    /// (3.21) C M⁻¹ proper.
+    pub c_minv_proper: bool,
+    /// L_ρr of (3.18).
+    pub l_rho_r: f64,
+    /// ‖G‖_L1 (3.22).
+    pub norm_g_l1: Option<f64>,
+    /// ρ1 (3.23).
+    pub rho_1: Option<f64>,
+    /// ρ2 (3.23).
+    pub rho_2: Option<f64>,
+    /// Right-hand side of (3.22).
+    pub l1_condition_rhs: Option<f64>,
+    /// (3.22) holds (and (3.20)).
+    pub l1_condition_holds: bool,
+    /// ρ_Δ (3.29).
+    pub rho_delta: Option<f64>,
+    /// ρ_ur (3.29), the bound (3.44) on ‖u_ref‖.
+    pub rho_ur: Option<f64>,
+    /// γ0(γ̄0, Ts) (3.35).
+    pub gamma_0: Option<f64>,
+    /// Ω1(Ts) (3.29).
+    pub omega_1: Option<f64>,
+    /// Ω2(Ts) (3.29).
+    pub omega_2: Option<f64>,
+    /// Both inequalities of (3.37).
+    pub conditions_3_37_hold: bool,
+    /// γ̄0 of (3.37).
+    pub gamma0_bar: f64,
+    /// γ̄1 of (3.18), (3.37).
+    pub gamma1_bar: f64,
+    /// Every condition holds: (3.20), (3.21), (3.22), (3.37).
+    pub all_hold: bool,
+    /// The violated conditions, with both sides.
+    pub violations: Vec<Violation>,
+    /// Every L1 norm used.
+    pub norms: L1Norms,
+    /// Every Ts-dependent quantity (3.25)–(3.35).
+    pub bounds: TsBounds,
+}
+
+impl CheckReport {
+    /// Assembles the report from the Ts-independent conditions and the bounds at one Ts.
+    pub fn new(pr: &SdL1Problem, c: &Conditions, b: TsBounds) -> Self {
+        let bd = pr.bounds;
+        let mut v = Vec::new();
+        if !c.h1_stable {
+            let m = c.h1_poles.iter().map(|p| p.re).fold(f64::NEG_INFINITY, f64::max);
+            v.push(Violation {
+                equation: "(3.20)".into(),
+                lhs: Some(m),
+                rhs: Some(0.0),
+                message: format!("H1(s) is unstable: max Re(pole) = {m:.6} ≥ 0"),
+            });
+        }
+        if !c.l1_condition_holds && c.h1_stable {
+            v.push(Violation {
+                equation: "(3.22)".into(),
+                lhs: c.norms.g,
+                rhs: c.l1_condition_rhs,
+                message: format!(
+                    "‖G‖_L1 = {} is not below (ρr − ρ1 − ρ2)/(L_ρr ρr + L0) = {}",
+                    fmt(c.norms.g),
+                    fmt(c.l1_condition_rhs)
+                ),
+            });
+        }
+        if !b.gamma_0_holds {
+            v.push(Violation {
+                equation: "(3.37)".into(),
+                lhs: b.gamma_0,
+                rhs: Some(bd.gamma0_bar),
+                message: format!(
+                    "γ0(γ̄0, Ts) = {} is not below γ̄0 = {}",
+                    fmt(b.gamma_0),
+                    bd.gamma0_bar
+                ),
+            });
+        }
+        if !b.omega_1_holds {
+            v.push(Violation {
+                equation: "(3.37)".into(),
+                lhs: b.omega_1.map(|o| o * bd.gamma0_bar),
+                rhs: Some(bd.gamma1_bar),
+                message: format!(
+                    "Ω1(Ts)·γ̄0 = {} is not below γ̄1 = {}",
+                    fmt(b.omega_1.map(|o| o * bd.gamma0_bar)),
+                    bd.gamma1_bar
+                ),
+            });
+        }
+        let all_hold = v.is_empty() && c.c_minv_proper;
+        CheckReport {
+            ts: b.ts,
+            h1_stable: c.h1_stable,
+            h1_poles: c.h1_poles.iter().map(|&z| z.into()).collect(),
+            c_minv_proper: c.c_minv_proper,
+            l_rho_r: c.l_rho_r,
+            norm_g_l1: c.norms.g,
+            rho_1: c.rho_1,
+            rho_2: c.rho_2,
+            l1_condition_rhs: c.l1_condition_rhs,
+            l1_condition_holds: c.l1_condition_holds,
+            rho_delta: c.rho_delta,
+            rho_ur: c.rho_ur,
+            gamma_0: b.gamma_0,
+            omega_1: b.omega_1,
+            omega_2: b.omega_2,
+            conditions_3_37_hold: b.conditions_3_37_hold,
+            gamma0_bar: bd.gamma0_bar,
+            gamma1_bar: bd.gamma1_bar,
+            all_hold,
+            violations: v,
+            norms: c.norms.clone(),
+            bounds: b,
+        }
+    }
+}
+
+/// Formats an optional value, `inf` for None.
+pub fn fmt(x: Option<f64>) -> String {
+    match x {
+        Some(v) => format!("{v:.6e}"),
+        None => "inf".into(),
+    }
+}
+
+/// Runs the whole verification of Chapter 3 at sampling time `ts`.
+pub fn check(pr: &SdL1Problem, ts: f64) -> Result<(Structure, Conditions, CheckReport), DesignError> {
+    let s = Structure::new(pr)?;
+    let c = Conditions::new(pr, &s)?;
+    let b = TsBounds::new(&s, &c, &pr.bounds, ts)?;
+    let r = CheckReport::new(pr, &c, b);
+    Ok((s, c, r))
+}
+
+/// Result of the sampling-time search.
+#[derive(Debug, Clone, Serialize)]
+pub struct TsSearch {
+    /// Largest Ts found for which (3.37) holds (None if it fails even at the smallest Ts tried).
+    pub ts_max: Option<f64>,
+    /// Smallest Ts found to violate (3.37) above `ts_max` (None if none up to the upper limit).
+    pub ts_fail: Option<f64>,
+    /// Number of bound evaluations.
+    pub evaluations: usize,
+}
+
+/// Finds the largest Ts ∈ [ts_lo, ts_hi] for which (3.37) holds, by a decade scan followed by
+/// bisection in log Ts (relative resolution 1e−4). Assumes (3.37) holds below some threshold and
+/// fails above it (Lemma 3.2); the decade scan starts from the top so that a non-monotone case
+/// still returns a Ts where (3.37) was verified.
+pub fn search_ts(
+    pr: &SdL1Problem,
+    s: &Structure,
+    c: &Conditions,
+    ts_lo: f64,
+    ts_hi: f64,
+) -> Result<TsSearch, DesignError> {
+    if !(ts_lo > 0.0 && ts_hi > ts_lo && ts_hi.is_finite()) {
+        return Err(DesignError::invalid(
+            "--ts-search",
+            format!("invalid search range [{ts_lo}, {ts_hi}]"),
+        ));
+    }
+    let mut evals = 0;
+    let mut holds = |ts: f64| -> Result<bool, DesignError> {
+        evals += 1;
+        Ok(TsBounds::new(s, c, &pr.bounds, ts)?.conditions_3_37_hold)
+    };
+    if !c.l1_condition_holds {
+        return Ok(TsSearch {
+            ts_max: None,
+            ts_fail: None,
+            evaluations: 0,
+        });
+    }
+    // Decade scan from the top.
+    let mut hi = ts_hi;
+    if holds(hi)? {
+        return Ok(TsSearch {
+            ts_max: Some(hi),
+            ts_fail: None,
+            evaluations: evals,
+        });
+    }
+    let mut lo = None;
+    let mut t = ts_hi / 10.0;
+    while t >= ts_lo * (1.0 - 1e-12) {
+        if holds(t)? {
+            lo = Some(t);
+            break;
+        }
+        hi = t;
+        t /= 10.0;
+    }
+    let Some(mut lo) = lo else {
+        return Ok(TsSearch {
+            ts_max: None,
+            ts_fail: Some(hi),
+            evaluations: evals,
+        });
+    };
+    while (hi / lo).ln() > 1e-4 {
+        let mid = (lo * hi).sqrt();
+        if holds(mid)? {
+            lo = mid;
+        } else {
+            hi = mid;
+        }
+    }
+    Ok(TsSearch {
+        ts_max: Some(lo),
+        ts_fail: Some(hi),
+        evaluations: evals,
+    })
+}

@@ -1,0 +1,119 @@
+//! The transfer matrices of (3.15) and H_in of (3.16), built exactly in descriptor form
+//! (M⁻¹(s) is improper) and reduced to minimal proper state space where they are proper.
+
+use super::design::Structure;
+use super::problem::SdL1Problem;
+use crate::error::{Context, DesignError};
+use l1sd_lti::algebra::TransferMatrix;
+use l1sd_lti::{Mat, StateSpace};
+
+/// The transfer matrices of (3.15)–(3.16).
+#[derive(Debug, Clone)]
+pub struct Transfers {
+    /// C(s).
+    pub c: TransferMatrix,
+    /// M⁻¹(s) (improper; descriptor form).
+    pub minv: TransferMatrix,
+    /// C(s)M⁻¹(s) (proper by (3.21)).
+    pub c_minv: TransferMatrix,
+    /// P(s) = C_p (sI − A_p + B_pF)⁻¹ B_p.
+    pub p: TransferMatrix,
+    /// H0(s) = (sI − A_p + B_pF)⁻¹ B_p.
+    pub h0: TransferMatrix,
+    /// H1(s) = (I + (M⁻¹P − I) C)⁻¹.
+    pub h1: TransferMatrix,
+    /// H2(s) = H0 − H0 C H1 (M⁻¹P − I).
+    pub h2: TransferMatrix,
+    /// H3(s) = H1 M⁻¹ P.
+    pub h3: TransferMatrix,
+    /// H4(s) = H1 (M⁻¹P − I).
+    pub h4: TransferMatrix,
+    /// H5(s) = H0 C H1 M⁻¹.
+    pub h5: TransferMatrix,
+    /// G(s) = H0 − H5 P.
+    pub g: TransferMatrix,
+    /// H_in(s) = C_p(sI − A_p + B_pF)⁻¹ − C_m(sI − A_m)⁻¹C_m†C_p (3.16).
+    pub h_in: TransferMatrix,
+}
+
+/// Replaces a proper transfer matrix by its minimal realization (keeps descriptor sizes small
+/// and removes exact cancellations early).
+pub fn compact(t: TransferMatrix, what: &str) -> Result<TransferMatrix, DesignError> {
+    let ss = t.to_state_space().step(what)?;
+    Ok(TransferMatrix::from_ss(&ss).step("state space → transfer matrix")?)
+}
+
+impl Transfers {
+    /// Builds all transfer matrices of (3.15)–(3.16).
+    pub fn new(pr: &SdL1Problem, s: &Structure) -> Result<Self, DesignError> {
+        let plant = &pr.plant;
+        let n = plant.order();
+        let q = s.q;
+        let acl = plant.a() - plant.b() * &pr.f;
+        let h0 = TransferMatrix::from_ss(
+            &StateSpace::new_strictly_proper(acl.clone(), plant.b().clone(), Mat::identity(n, n))
+                .step("H0(s)")?,
+        ).step("state space → transfer matrix")?;
+        let p = TransferMatrix::from_ss(
+            &StateSpace::new_strictly_proper(acl.clone(), plant.b().clone(), plant.c().clone())
+                .step("P(s)")?,
+        ).step("state space → transfer matrix")?;
+        let m = StateSpace::new_strictly_proper(s.am.clone(), s.bm.clone(), s.cm.clone())
+            .step("M(s)")?;
+        let minv = TransferMatrix::from_ss(&m).step("state space → transfer matrix")?.inv().step("M⁻¹(s)")?;
+        let c = pr.filter.clone();
+        let iq = TransferMatrix::identity(q);
+        let c_minv = compact(c.mul(&minv).step("C(s)M⁻¹(s)")?, "C(s)M⁻¹(s)")?;
+        let minv_p = compact(minv.mul(&p).step("M⁻¹(s)P(s)")?, "M⁻¹(s)P(s)")?;
+        let e = minv_p.sub(&iq).step("M⁻¹P − I")?;
+        let h1 = compact(
+            iq.add(&e.mul(&c).step("(M⁻¹P − I)C")?)
+                .step("I + (M⁻¹P − I)C")?
+                .inv()
+                .step("H1(s)")?,
+            "H1(s)",
+        )?;
+        let h0c = h0.mul(&c).step("H0 C")?;
+        let h0ch1 = compact(h0c.mul(&h1).step("H0 C H1")?, "H0 C H1")?;
+        let h2 = compact(
+            h0.sub(&h0ch1.mul(&e).step("H0 C H1 (M⁻¹P − I)")?)
+                .step("H2(s)")?,
+            "H2(s)",
+        )?;
+        let h3 = compact(h1.mul(&minv_p).step("H3(s)")?, "H3(s)")?;
+        let h4 = compact(h1.mul(&e).step("H4(s)")?, "H4(s)")?;
+        let h5 = compact(
+            h0.mul(&c)
+                .step("H0 C")?
+                .mul(&h1)
+                .step("H0 C H1")?
+                .mul(&minv)
+                .step("H5(s)")?,
+            "H5(s)",
+        )?;
+        let g = compact(h0.sub(&h5.mul(&p).step("H5 P")?).step("G(s)")?, "G(s)")?;
+        let xin = TransferMatrix::from_ss(
+            &StateSpace::new_strictly_proper(acl, Mat::identity(n, n), plant.c().clone())
+                .step("H_in(s)")?,
+        ).step("state space → transfer matrix")?;
+        let xm = TransferMatrix::from_ss(
+            &StateSpace::new_strictly_proper(s.am.clone(), &s.cm_pinv * plant.c(), s.cm.clone())
+                .step("H_in(s)")?,
+        ).step("state space → transfer matrix")?;
+        let h_in = xin.sub(&xm).step("H_in(s) (3.16)")?;
+        Ok(Transfers {
+            c,
+            minv,
+            c_minv,
+            p,
+            h0,
+            h1,
+            h2,
+            h3,
+            h4,
+            h5,
+            g,
+            h_in,
+        })
+    }
+}
