@@ -302,8 +302,16 @@ def additive_stable_part(sys, name, rtol=1e-8):
     Bt = Tmi @ Z.T @ B
     Ct = C @ Z @ Tm
     Bu, Cu = Bt[k:], Ct[:, k:]
-    size = np.linalg.norm(Cu) * np.linalg.norm(Bu)
-    ref = np.linalg.norm(C) * np.linalg.norm(B) + np.linalg.norm(D)
+    Au = T[k:, k:]
+    # Gu(s) = Cu (sI-Au)^-1 Bu is identically zero iff its first nu Markov parameters vanish
+    size, v = 0.0, Bu.copy()
+    ref = 0.0
+    Ak = np.eye(n)
+    for kk in range(n - k):
+        size = max(size, np.linalg.norm(Cu @ v))
+        ref = max(ref, np.linalg.norm(C) * np.linalg.norm(Ak, 2) * np.linalg.norm(B))
+        v = Au @ v
+        Ak = A @ Ak
     if size > rtol * ref:
         raise AssertionError("%s: unstable part not negligible (%g vs %g)" % (name, size, ref))
     return SS(A11, Bt[:k], Ct[:, :k], D), size / ref
@@ -464,3 +472,260 @@ def build_ch3(Ap, Bp, Cp, F, Am, Bm, Cm, Csys, label, need_all=True):
     R["K1"] = K1
     R["Minv_proper_part"] = W
     return T, R
+
+
+# ----------------------------------------------------------------------------
+# sampled-data quantities (3.10)-(3.14), (3.25)-(3.35)
+# ----------------------------------------------------------------------------
+def gl_integral(fun, a, b, panels=16, order=24):
+    """Composite Gauss-Legendre of a scalar function on [a,b]."""
+    x, w = np.polynomial.legendre.leggauss(order)
+    edges = np.linspace(a, b, panels + 1)
+    tot = 0.0
+    for lo, hi in zip(edges[:-1], edges[1:]):
+        mid, half = (lo + hi) / 2, (hi - lo) / 2
+        tot += half * sum(wi * fun(mid + half * xi) for xi, wi in zip(x, w))
+    return tot
+
+
+def gl_integral_checked(fun, a, b):
+    v1 = gl_integral(fun, a, b, panels=8, order=16)
+    v2 = gl_integral(fun, a, b, panels=16, order=24)
+    return v2, abs(v2 - v1) / max(abs(v2), 1e-300)
+
+
+def max_on_interval(fun, Ts, npts=401):
+    from scipy.optimize import minimize_scalar
+    ts = np.linspace(0.0, Ts, npts)
+    vals = np.array([fun(t) for t in ts])
+    k = int(np.argmax(vals))
+    best = vals[k]
+    lo, hi = ts[max(k - 1, 0)], ts[min(k + 1, npts - 1)]
+    if hi > lo:
+        r = minimize_scalar(lambda t: -fun(t), bounds=(lo, hi), method='bounded',
+                            options=dict(xatol=1e-12 * Ts))
+        best = max(best, -r.fun)
+    return float(best), float(ts[k])
+
+
+def sqrtm_choices(P):
+    w, V = np.linalg.eigh(P)
+    S = V @ np.diag(np.sqrt(w)) @ V.T           # symmetric positive square root, P = S'S = S S
+    R = np.linalg.cholesky(P).T                  # upper Cholesky, P = R'R
+    return {"symmetric": (S + S.T) / 2, "cholesky_upper": R}
+
+
+def lambda_quantities(Am, Bm, Cm, Q, sqrtP):
+    nm, q = Bm.shape
+    P = sla.solve_continuous_lyapunov(Am.T, -Q)   # Am' P + P Am = -Q
+    P = (P + P.T) / 2
+    Si = np.linalg.inv(sqrtP)
+    Nmat = Cm @ Si
+    D = sla.null_space(Nmat).T                   # orthonormal rows, D (Cm sqrtP^-1)' = 0   (3.11)
+    Lam = np.vstack([Cm, D @ sqrtP])             # (3.10)
+    Lami = np.linalg.inv(Lam)
+    P1 = np.linalg.inv(Cm @ Si @ Si.T @ Cm.T)    # (3.25)
+    P2 = np.linalg.inv(D @ D.T)
+    Pt = Lami.T @ P @ Lami
+    lemma33_err = np.linalg.norm(Pt - sla.block_diag(P1, P2)) / np.linalg.norm(Pt)
+    Abar = Lam @ Am @ Lami
+    return dict(P=P, D=D, Lam=Lam, Lami=Lami, P1=P1, P2=P2, Abar=Abar, lemma33_err=lemma33_err,
+                lmax_LPL=float(np.linalg.eigvalsh(Pt).max()),
+                lmin_LQL=float(np.linalg.eigvalsh(Lami.T @ Q @ Lami).min()),
+                norm_LPB=float(np.linalg.norm(Lami.T @ P @ Bm, 2)))
+
+
+def sd_quantities(Ts, Am, Bm, Cm, LQ, Obal, norms, Lrho, rho_r, L0, Mr, rho0, gbar0, gbar1, Psi_fn):
+    nm, q = Bm.shape
+    Abar, Lam = LQ["Abar"], LQ["Lam"]
+    one = np.vstack([np.eye(q), np.zeros((nm - q, q))])
+    Ao, Bo, Co, _ = mats(Obal)
+    v = Ao.shape[0]
+    eAbT, intAb = vanloan(Abar, Ts)             # e^{Abar Ts}, int_0^Ts e^{Abar s} ds
+    Phi = intAb @ Lam                           # (3.12)
+    Phii = np.linalg.inv(Phi)
+    eAmT, intAm = vanloan(Am, Ts)
+    eAm_minus_I = Am @ intAm                    # e^{Am Ts} - I without cancellation
+    emAmT = np.linalg.inv(eAmT)
+    Ups = lnorm_inf(emAmT @ Phii @ eAbT @ one)  # Upsilon (3.29)
+    # Gamma (3.28): alpha1 = max_t |Co (e^{Ao t}-I)|_inf, alpha2 = int_0^Ts |Co e^{Ao s} Bo|_inf ds
+    a1, _ = max_on_interval(lambda t: lnorm_inf(Co @ Ao @ vanloan(Ao, t)[1]), Ts)
+    a2, a2err = gl_integral_checked(lambda t: lnorm_inf(Co @ sla.expm(Ao * t) @ Bo), 0.0, Ts)
+    Gam = a1 * norms["resolvent_o_bo"] + a2
+    Psi, Psi_acc = Psi_fn(eAm_minus_I)
+    n2 = lambda M: float(np.linalg.norm(M, 2))
+    eta = lambda t: one.T @ sla.expm(Abar * t)   # [eta1' eta2'] (3.26)
+    kap, kerr = gl_integral_checked(lambda t: n2(one.T @ sla.expm(Abar * t) @ Lam @ Bm), 0.0, Ts)  # (3.27)
+    b1, _ = max_on_interval(lambda t: n2(eta(t)[:, :q]), Ts)
+    b2, _ = max_on_interval(lambda t: n2(eta(t)[:, q:]), Ts)
+    Kmat = Lam @ Phii @ eAbT @ one
+    # eta3(t,Ts) = int_0^t |1' e^{Abar s} Kmat| ds is nondecreasing in t -> max at t = Ts
+    b3, b3err = gl_integral_checked(lambda t: n2(one.T @ sla.expm(Abar * t) @ Kmat), 0.0, Ts)
+    b4 = kap                                      # eta4 nondecreasing -> beta4 = kappa(Ts)
+    GPU = (Gam + Psi) * Ups
+    den = 1.0 - norms["G"] * Lrho
+    Om1 = (norms["H2CMinv"] + norms["H2"] * GPU) / den
+    Th = norms["H3"] * Lrho * Om1 + norms["H4CMinv"] + norms["H4"] * GPU
+    Om2 = norms["CMinv"] + norms["C"] * Lrho * Om1 + GPU
+    rho_delta = norms["H3"] * (Lrho * rho_r + L0) + norms["H4Kg"] * Mr + norms["sH1MinvHin"] * rho0
+    D1 = rho_delta + Th * gbar0
+    D2 = LQ["lmax_LPL"] * (2 * math.sqrt(q) * D1 * LQ["norm_LPB"] / LQ["lmin_LQL"]) ** 2
+    lmaxP2 = float(np.linalg.eigvalsh(LQ["P2"]).max())
+    lminP2 = float(np.linalg.eigvalsh(LQ["P2"]).min())
+    eta2T = n2(eta(Ts)[:, q:])
+    vs = eta2T * math.sqrt(D2 / lmaxP2) + math.sqrt(q) * kap * D1
+    g0 = b1 * vs + b2 * math.sqrt(D2 / lmaxP2) + b3 * vs + math.sqrt(q) * b4 * D1
+    # variant with lambda_min(P2) (what z'P2z <= Delta2 actually implies); equal when P2 = I
+    vs_min = eta2T * math.sqrt(D2 / lminP2) + math.sqrt(q) * kap * D1
+    g0_min = b1 * vs_min + b2 * math.sqrt(D2 / lminP2) + b3 * vs_min + math.sqrt(q) * b4 * D1
+    return dict(Ts=Ts, upsilon=Ups, alpha_1=a1, alpha_2=a2, gamma_fn=Gam, psi=Psi, psi_rel_acc=Psi_acc,
+                omega_1=Om1, theta=Th, omega_2=Om2, kappa=kap, beta_1=b1, beta_2=b2, beta_3=b3, beta_4=b4,
+                eta2_norm_at_Ts=eta2T, delta_1=D1, delta_2=D2, varsigma=vs, gamma_0=g0,
+                gamma_0_with_lambda_min_P2=g0_min,
+                cond_3_37_gamma0=bool(g0 < gbar0), cond_3_37_omega1=bool(Om1 * gbar0 < gbar1),
+                omega_1_times_gbar0=Om1 * gbar0, cond_3_37=bool(g0 < gbar0 and Om1 * gbar0 < gbar1),
+                quad_rel_change=dict(alpha_2=a2err, kappa=kerr, beta_3=b3err),
+                rho_delta_check=rho_delta)
+
+
+def tolist(x):
+    if isinstance(x, dict):
+        return {k: tolist(v) for k, v in x.items()}
+    if isinstance(x, (list, tuple)):
+        return [tolist(v) for v in x]
+    if isinstance(x, np.ndarray):
+        if np.iscomplexobj(x):
+            return [[float(z.real), float(z.imag)] for z in x.ravel()] if x.ndim == 1 else \
+                {"re": x.real.tolist(), "im": x.imag.tolist()}
+        return x.tolist()
+    if isinstance(x, (np.floating,)):
+        return float(x)
+    if isinstance(x, (np.integer,)):
+        return int(x)
+    if isinstance(x, (np.bool_,)):
+        return bool(x)
+    if isinstance(x, complex):
+        return [x.real, x.imag]
+    return x
+
+
+def sorted_eigs(A):
+    e = np.linalg.eigvals(A)
+    return e[np.lexsort((e.imag, e.real))]
+
+
+TS_LIST = [1e-7, 1e-4, 1e-3, 1e-2]
+
+
+def example_341():
+    Ap = np.array([[-0.3320, 0.064, 0.0364, -0.9917], [0, 0, 1, 0.0393],
+                   [-30.6490, 0, -3.6784, 0.6646], [8.5395, 0, -0.0254, -0.4764]])
+    Bp = np.array([[0, 0], [0, 0], [-0.7331, 0.1315], [-0.0319, -0.0620]])
+    Cp = np.array([[1, 0, 0, 0], [0, 1, 0, 0.]])
+    Am = np.array([[-4.0538, -4.5045, -0.8386, -2.0633], [1.2602, 1.1254, -2.0913, 1.0746],
+                   [2.7591, 4.2500, -1.4731, 1.3436], [3.1833, -1.6250, 6.5772, -3.3832]])
+    Bm = np.array([[-0.0021, 0.1053], [-0.0402, 0.0347], [0.1562, -0.0134], [-0.1722, -0.0174]])
+    Cm = np.array([[0.0234, 0.0894, 0.0908, 0.0597], [-0.2073, 0.6566, -0.2254, -0.1419]])
+    F = np.zeros((2, 4))
+    Csys = SS(np.diag([-10., -40.]), np.diag([10., 40.]), np.eye(2), np.zeros((2, 2)))
+    rho0 = Mr = 0.25
+    Kd = 0.05
+    L0 = 0.25
+    gbar0, gbar1 = 0.1, 9e3
+    rho_r = 6.7e3
+    Q = np.eye(4)
+    q = 2
+    Lrho = (gbar1 + rho_r) / rho_r * (Kd + np.abs(F).sum(axis=1).max())   # (3.18), delta = rho_r
+    T, R = build_ch3(Ap, Bp, Cp, F, Am, Bm, Cm, Csys, "3.4.1")
+    acc = {}
+    nrm = {}
+    t0 = time.time()
+    for key, sysname in [("G", "G"), ("rho1_sys", "rho1_sys"), ("H2Kg", "H2Kg"), ("H2", "H2"),
+                         ("H2CMinv", "H2CMinv"), ("H3", "H3"), ("H4", "H4"), ("H4CMinv", "H4CMinv"),
+                         ("H4Kg", "H4Kg"), ("C", "C"), ("CMinv", "CMinv"), ("CH3", "CH3"),
+                         ("ICH4Kg", "ICH4Kg"), ("sH1MinvHin", "sH1MinvHin"),
+                         ("sCH1MinvHin", "sCH1MinvHin"), ("resolvent_o_bo", "resolv_o")]:
+        nrm[key] = l1_checked(key, T[sysname], acc)
+        print("  L1 %-16s = %.10g   (refine %.1e, %.1fs)" % (key, nrm[key], acc[key]["rel_change_on_refinement"],
+                                                               time.time() - t0), flush=True)
+    rho1 = nrm["rho1_sys"] * rho0
+    rho2 = nrm["H2Kg"] * Mr
+    rhs = (rho_r - rho1 - rho2) / (Lrho * rho_r + L0)
+    rho_delta = nrm["H3"] * (Lrho * rho_r + L0) + nrm["H4Kg"] * Mr + nrm["sH1MinvHin"] * rho0
+    rho_ur = nrm["CH3"] * (Lrho * rho_r + L0) + nrm["sCH1MinvHin"] * rho0 + nrm["ICH4Kg"] * Mr
+    # with the printed rho1, rho2 and L_rho_r = 0.1172
+    rhs_printed = (rho_r - 20.549 - 9.633) / (0.1172 * rho_r + L0)
+    out = dict(
+        inputs=dict(Ap=Ap, Bp=Bp, Cp=Cp, Am=Am, Bm=Bm, Cm=Cm, F=F, C_s="diag(10/(s+10), 40/(s+40))",
+                    rho_0=rho0, M_r=Mr, K_delta=Kd, L_0=L0, gamma_bar_0=gbar0, gamma_bar_1=gbar1,
+                    rho_r=rho_r, Q=Q, Ts_list=TS_LIST),
+        k_g=R["Kg"], l_rho_r=Lrho, cm_bm=Cm @ Bm, cm_bm_cond=np.linalg.cond(Cm @ Bm),
+        plant_poles=sorted_eigs(Ap), am_poles=sorted_eigs(Am),
+        m_transmission_zeros=sorted_eigs(mats(R["Minv_proper_part"])[0]),
+        h1_poles=R["H1_poles"][np.lexsort((R["H1_poles"].imag, R["H1_poles"].real))],
+        h1_stable_3_20=bool(np.max(R["H1_poles"].real) < 0),
+        c_minv_proper_3_21=True,
+        c_minv_proper_note="C_m B_m nonsingular => M^{-1}(s) = (C_mB_m)^{-1}s + proper; C(s) strictly proper "
+                           "with relative degree 1 per channel => C(s)M^{-1}(s) proper (D = lim s C(s) (C_mB_m)^{-1} = "
+                           "diag(10,40)(C_mB_m)^{-1})",
+        c_minv_feedthrough=mats(T["CMinv"])[3],
+        norm_g_l1=nrm["G"], rho_1=rho1, rho_2=rho2, l1_condition_rhs=rhs,
+        l1_condition_3_22=bool(nrm["G"] < rhs),
+        l1_condition_rhs_with_printed_rho1_rho2=rhs_printed,
+        norm_s_res_minus_sH5Hin_l1=nrm["rho1_sys"], norm_h2_kg_l1=nrm["H2Kg"],
+        norm_h2_l1=nrm["H2"], norm_h2_c_minv_l1=nrm["H2CMinv"], norm_h3_l1=nrm["H3"], norm_h4_l1=nrm["H4"],
+        norm_h4_c_minv_l1=nrm["H4CMinv"], norm_h4_kg_l1=nrm["H4Kg"], norm_c_l1=nrm["C"],
+        norm_c_minv_l1=nrm["CMinv"], norm_c_h3_l1=nrm["CH3"], norm_i_minus_c_h4_kg_l1=nrm["ICH4Kg"],
+        norm_s_h1_minv_hin_l1=nrm["sH1MinvHin"], norm_s_c_h1_minv_hin_l1=nrm["sCH1MinvHin"],
+        norm_resolvent_o_bo_l1=nrm["resolvent_o_bo"],
+        rho_delta=rho_delta, rho_ur=rho_ur,
+        l1_accuracy=acc,
+        realization=dict(
+            O="O(s) = C(s) M^{-1}(s) C_m (sI-A_m)^{-1}: series of the exact proper realization of C(s)M^{-1}(s) "
+              "with (A_m, I, C_m, 0), then square-root balanced (Gramians via Lyapunov, SVD), states with HSV < "
+              "1e-12 max(HSV) removed -> balanced minimal realization (A_o, B_o, C_o), v = %d" % mats(T["O"])[0].shape[0],
+            O_hankel_singular_values=R["O_hsv"],
+            A_o=mats(T["O"])[0], B_o=mats(T["O"])[1], C_o=mats(T["O"])[2],
+            Minv="M^{-1}(s) = K1 s + K0 + Cw(sI-Aw)^{-1}Bw, K1=(CmBm)^{-1}, K0=-(CmBm)^{-1}CmAmBm(CmBm)^{-1}, "
+                 "Aw = V'(Am - Bm(CmBm)^{-1}CmAm)V, V = orthonormal basis of null(Cm) (the q unobservable "
+                 "zero modes of Abar removed exactly); never formed alone as a system, only inside products "
+                 "X M^{-1} / M^{-1} X with strictly proper X",
+            verification="every transfer matrix compared with direct numpy evaluation of the defining "
+                         "formula at s = j w, w in %s; max error / max_w |ref| <= %g" % (VERIFY_OMEGAS, VERIFY_TOL),
+        ),
+    )
+    # --- sqrt(P) choices ---------------------------------------------------
+    P = sla.solve_continuous_lyapunov(Am.T, -Q)
+    P = (P + P.T) / 2
+    out["P"] = P
+    per_sqrt = {}
+    Psi_cache = {}
+
+    def Psi_fn(E):
+        key = float(np.abs(E).sum())
+        if key not in Psi_cache:
+            a, b, c, d = mats(T["Psi_base"])
+            sysE = SS(a, b @ E, c, d @ E)
+            st = {}
+            Psi_cache[key] = (l1_checked("psi", sysE, st), st["psi"]["rel_change_on_refinement"])
+        return Psi_cache[key]
+
+    for choice, sqrtP in sqrtm_choices(P).items():
+        LQ = lambda_quantities(Am, Bm, Cm, Q, sqrtP)
+        per_ts = {}
+        for Ts in TS_LIST:
+            per_ts["%g" % Ts] = sd_quantities(Ts, Am, Bm, Cm, LQ, T["O"], nrm, Lrho, rho_r, L0, Mr, rho0,
+                                              gbar0, gbar1, Psi_fn)
+            d = per_ts["%g" % Ts]
+            print("  [%s] Ts=%g  Ups=%.6g Gam=%.6g Psi=%.6g Om1=%.6g gamma0=%.6g (3.37)=%s" % (
+                choice, Ts, d["upsilon"], d["gamma_fn"], d["psi"], d["omega_1"], d["gamma_0"], d["cond_3_37"]),
+                flush=True)
+        per_sqrt[choice] = dict(sqrt_p=sqrtP, d=LQ["D"], lambda_=LQ["Lam"], p1=LQ["P1"], p2=LQ["P2"],
+                                lemma_3_3_rel_err=LQ["lemma33_err"],
+                                lambda_max_lam_t_p_lam=LQ["lmax_LPL"], lambda_min_lam_t_q_lam=LQ["lmin_LQL"],
+                                norm2_lam_t_p_bm=LQ["norm_LPB"], per_ts=per_ts)
+    out["sqrt_p_choices"] = per_sqrt
+    out["per_ts"] = per_sqrt["symmetric"]["per_ts"]
+    out["paper"] = dict(norm_g_l1=0.256, rho_1=20.549, rho_2=9.633, l1_condition_rhs=8.492, l_rho_r=0.1172,
+                        gamma_0_ts_1e_7=0.0956, omega_1_ts_1e_7=8.996e4)
+    return out
