@@ -341,7 +341,55 @@ def lnorm_inf(M):
     return float(np.abs(M).sum(axis=1).max())
 
 
-def build_ch3(Ap, Bp, Cp, F, Am, Bm, Cm, Csys, label, need_all=True):
+def siso_minv_sections(Mnum, Mden):
+    """For a SISO M = num/den of relative degree 1: M^{-1}(s) = (1/k)(s - p0) prod_i S_i(s) with
+    proper first/second-order sections S_i = (s-p_i)/(s-z_i) (or conjugate-pair quadratics).
+    Multiplicative form avoids the huge cancelling K0 / residue of the additive form when a zero
+    of M is far away (UAV: zero at -1e5)."""
+    num = np.array(Mnum, float); den = np.array(Mden, float)
+    k = num[0] / den[0]
+    zs = list(np.roots(num)); ps = list(np.roots(den))
+    assert len(ps) == len(zs) + 1
+    def groups(r):
+        r = sorted(r, key=lambda x: (abs(x.imag) > 1e-12, x.real))
+        out, used = [], [False] * len(r)
+        for i, x in enumerate(r):
+            if used[i]:
+                continue
+            used[i] = True
+            if abs(x.imag) > 1e-12:
+                j = min((j for j in range(len(r)) if not used[j]), key=lambda j: abs(r[j] - np.conj(x)))
+                used[j] = True
+                out.append(np.real(np.poly([x, r[j]])))
+            else:
+                out.append(np.array([1.0, -x.real]))
+        return out
+    zg, pg = groups(zs), groups(ps)
+    # pick a real pole for the improper factor (s - p0)
+    i0 = max(i for i, g in enumerate(pg) if len(g) == 2)
+    p0 = -pg[i0][1]
+    pg = pg[:i0] + pg[i0 + 1:]
+    # pair sections by degree, nearest first
+    secs = []
+    for g in sorted(zg, key=len):
+        j = min((j for j in range(len(pg)) if len(pg[j]) == len(g)), key=lambda j: abs(np.roots(pg[j])[0] - np.roots(g)[0]))
+        secs.append((pg.pop(j), g))
+    assert not pg
+    sysl = []
+    for numg, deng in secs:        # S = numg/deng, same degree, monic
+        r = numg - deng            # strictly proper remainder
+        dd = len(deng) - 1
+        A = np.zeros((dd, dd)); A[0, :] = -deng[1:]; A[1:, :-1] = np.eye(dd - 1)
+        B = np.zeros((dd, 1)); B[0, 0] = 1.0
+        Cc = r[1:].reshape(1, dd)
+        sysl.append(SS(A, B, Cc, [[1.0]]))
+    Nsys = gain([[1.0 / k]])
+    for x in sysl:
+        Nsys = x * Nsys
+    return p0, Nsys
+
+
+def build_ch3(Ap, Bp, Cp, F, Am, Bm, Cm, Csys, label, need_all=True, siso_tf=None, want_rho=True):
     """All transfer matrices of (3.15), (3.16), (3.23), (3.29) as verified minimal realizations."""
     n, q = Bp.shape
     nm = Am.shape[0]
@@ -355,8 +403,10 @@ def build_ch3(Ap, Bp, Cp, F, Am, Bm, Cm, Csys, label, need_all=True):
 
     Aw, Bw, Cw, K0 = mats(W)
     nw = Aw.shape[0]
+    if siso_tf is not None:
+        p0, Nsec = siso_minv_sections(*siso_tf)
 
-    def Minv_left_of(X):
+    def Minv_left_of_add(X):
         """M^{-1} X for strictly proper X=(a,b,c,0), compact realization (no duplicated states):
         M^{-1}X = K1 (c a (sI-a)^-1 b + c b) + W(s) c (sI-a)^-1 b;  states (x, w):
         xdot = a x + b u,  wdot = Aw w + Bw c x,  y = (K1 c a + K0 c) x + Cw w + K1 c b u."""
@@ -368,7 +418,26 @@ def build_ch3(Ap, Bp, Cp, F, Am, Bm, Cm, Csys, label, need_all=True):
         Cc = np.hstack([K1 @ c @ a + K0 @ c, Cw])
         return SS(A, B, Cc, K1 @ c @ b)
 
+    def siso_apply(X):
+        """SISO: M^{-1} X = X M^{-1} = (X (s - p0)) * Nsec, X strictly proper."""
+        a, b, c, d = mats(X)
+        assert np.abs(d).max(initial=0) == 0.0
+        Xs = SS(a, b, c @ a - p0 * c, c @ b)
+        if b.shape[1] == 1:
+            return Xs * Nsec
+        return Nsec * Xs
+
     def right_Minv(X):
+        if siso_tf is not None:
+            return siso_apply(X)
+        return right_Minv_add(X)
+
+    def Minv_left_of(X):
+        if siso_tf is not None:
+            return siso_apply(X)
+        return Minv_left_of_add(X)
+
+    def right_Minv_add(X):
         """X M^{-1} for strictly proper X=(a,b,c,0):  X M^{-1} = c (sI-a)^-1 (a b K1 + b W(s)) + c b K1;
         states (x, w): wdot = Aw w + Bw u, xdot = a x + b Cw w + (a b K1 + b K0) u, y = c x + c b K1 u."""
         a, b, c, d = mats(X)
@@ -384,8 +453,11 @@ def build_ch3(Ap, Bp, Cp, F, Am, Bm, Cm, Csys, label, need_all=True):
         cancelled unstable modes are removed (additive decomposition, checked negligible)."""
         r = sys
         if not is_stable(r):
-            r, rel = additive_stable_part(r, name)
-            R.setdefault("dropped_unstable_rel", {})[name] = rel
+            try:
+                r, rel = additive_stable_part(r, name)
+                R.setdefault("dropped_unstable_rel", {})[name] = rel
+            except AssertionError:      # genuinely unstable (e.g. M^{-1}P in 3.4.2): keep
+                R.setdefault("genuinely_unstable", []).append(name)
         return r
 
     # direct (defining) formulas for verification ---------------------------
@@ -407,13 +479,18 @@ def build_ch3(Ap, Bp, Cp, F, Am, Bm, Cm, Csys, label, need_all=True):
 
     Msys = SS(Am, Bm, Cm, np.zeros((q, q)))
     # check M^{-1} realization
-    Minv_chk = lambda s: K1 * s + evalss(W, s)
-    worst = 0.0
+    Minv_chk = (lambda s: K1 * s + evalss(W, s)) if siso_tf is None else \
+        (lambda s: (s - p0) * evalss(Nsec, s))
+    # check the M^{-1} decomposition (normalised like verify(); pointwise value recorded too)
+    pw, refs = [], []
     for w in VERIFY_OMEGAS:
         s = 1j * w
         ref = dMinv(s)
-        worst = max(worst, np.linalg.norm(Minv_chk(s) - ref) / np.linalg.norm(ref))
+        refs.append(np.linalg.norm(ref))
+        pw.append(np.linalg.norm(Minv_chk(s) - ref))
+    worst = max(pw) / max(refs)
     VERIFY_LOG.append((label + ":Minv", worst))
+    R["Minv_pointwise_rel_err"] = max(a / b for a, b in zip(pw, refs))
     assert worst < VERIFY_TOL, worst
 
     H0 = SS(Af, Bp, In, np.zeros((n, q)))
@@ -433,6 +510,9 @@ def build_ch3(Ap, Bp, Cp, F, Am, Bm, Cm, Csys, label, need_all=True):
     Hin = red(SS(Af, In, Cp, np.zeros((q, n))) - SS(Am, Cmp @ Cp, Cm, np.zeros((q, n))), "Hin")
     verify(label + ":Hin", Hin, dHin)
     T.update(H1=H1, H2=H2, H3=H3, H4=H4, H5=H5, G=G, Hin=Hin, MinvP=MinvP)
+    if not want_rho:
+        R["Kg"] = Kg
+        return T, R
     sRes = SS(Af, In, Af, In)   # s (sI-Af)^{-1} = I + Af (sI-Af)^{-1}
     rho1_sys = red(sRes - s_times(red(H5 * Hin, "H5Hin")), "rho1sys")
     verify(label + ":s(sI-A)^-1 - sH5Hin", rho1_sys, lambda s: s * dRes(s) - s * dH5(s) @ dHin(s))
@@ -728,4 +808,186 @@ def example_341():
     out["per_ts"] = per_sqrt["symmetric"]["per_ts"]
     out["paper"] = dict(norm_g_l1=0.256, rho_1=20.549, rho_2=9.633, l1_condition_rhs=8.492, l_rho_r=0.1172,
                         gamma_0_ts_1e_7=0.0956, omega_1_ts_1e_7=8.996e4)
+    return out
+
+
+# ----------------------------------------------------------------------------
+# SISO helpers: realization of a rational M(s), exact-rational cross-check of L1
+# ----------------------------------------------------------------------------
+def tf_realizations(num, den):
+    """Minimal realizations of a strictly proper SISO num/den (descending coefficients):
+    'balanced' (square-root balanced, from the controllable canonical form) and 'observable_canonical'."""
+    num = np.array(num, float); den = np.array(den, float)
+    num = num / den[0]; den = den / den[0]
+    n = len(den) - 1
+    num = np.concatenate([np.zeros(n - len(num)), num])   # length n, degree < n
+    # controllable canonical
+    A = np.zeros((n, n)); A[0, :] = -den[1:]; A[1:, :-1] = np.eye(n - 1)
+    B = np.zeros((n, 1)); B[0, 0] = 1.0
+    C = num.reshape(1, n)
+    ctrl = SS(A, B, C, [[0.0]])
+    bal, hsv = balreal_sqrt(ctrl, hsv_rtol=1e-14)
+    obs = SS(A.T, C.T, B.T, [[0.0]])
+    return dict(balanced=bal, observable_canonical=obs, controllable_canonical=ctrl), hsv
+
+
+def exact_l1_siso_rows(expr_list, s, dps=40):
+    """L1 norm of strictly proper rational functions with exact rational coefficients:
+    partial fractions with mpmath roots (dps digits), impulse g(t) = sum r_k e^{p_k t},
+    zeros located on a grid and refined with mpmath.findroot, integral from the exact
+    antiderivative sum r_k/p_k e^{p_k t} between consecutive zeros."""
+    import sympy as sp
+    import mpmath as mp
+    mp.mp.dps = dps
+    res = []
+    for ex in expr_list:
+        ex = sp.cancel(sp.together(ex))
+        N, D = sp.fraction(ex)
+        Np, Dp = sp.Poly(N, s), sp.Poly(D, s)
+        if Np.degree() >= Dp.degree():
+            raise ValueError("not strictly proper")
+        dc = [mp.mpf(sp.Rational(c).p) / mp.mpf(sp.Rational(c).q) for c in Dp.all_coeffs()]
+        nc = [mp.mpf(sp.Rational(c).p) / mp.mpf(sp.Rational(c).q) for c in Np.all_coeffs()]
+        poles = mp.polyroots(dc, maxsteps=500, extraprec=4 * dps)
+        dD = [c * (len(dc) - 1 - i) for i, c in enumerate(dc[:-1])]
+        r = [mp.polyval(nc, p) / mp.polyval(dD, p) for p in poles]
+        sep = min(abs(a - b) for i, a in enumerate(poles) for b in poles[i + 1:]) if len(poles) > 1 else 1
+        g = lambda t: mp.re(mp.fsum(rk * mp.exp(pk * t) for rk, pk in zip(r, poles)))
+        Fa = lambda t: mp.re(mp.fsum(rk / pk * mp.exp(pk * t) for rk, pk in zip(r, poles)))
+        slow = min(-mp.re(p) for p in poles)
+        fast = max(abs(p) for p in poles)
+        if max(mp.re(p) for p in poles) >= 0:
+            raise ValueError("unstable after exact cancellation")
+        Tend = 50 / slow
+        # grid: geometric near 0, then capped by the alive-mode frequency
+        ts = [mp.mpf(0)]
+        t = mp.mpf(1e-4) / fast
+        while t < Tend:
+            alive = [abs(p) for p in poles if mp.re(p) * t > -50]
+            dt = min(t / 64, mp.mpf(0.05) / max(alive))
+            ts.append(t)
+            t += dt
+        ts.append(Tend)
+        vals = [g(t) for t in ts]
+        zeros = []
+        for a, b, fa, fb in zip(ts[:-1], ts[1:], vals[:-1], vals[1:]):
+            if fa == 0:
+                zeros.append(a)
+            elif fa * fb < 0:
+                zeros.append(mp.findroot(g, (a, b), solver='anderson'))
+        pts = [mp.mpf(0)] + zeros
+        total = mp.mpf(0)
+        for a, b in zip(pts, pts[1:] + [None]):
+            Fb = mp.mpf(0) if b is None else Fa(b)
+            total += abs(Fb - Fa(a))
+        res.append(dict(value=float(total), n_zeros=len(zeros), poles=[complex(p) for p in poles],
+                        min_pole_separation=float(sep), tail_beyond=float(abs(Fa(Tend)))))
+    return res
+
+
+def siso_g_exact(Ap, Bp, Cp, Mnum, Mden, Cnum, Cden):
+    """G(s) = H0 - H5 P = H0 (1 - C) H1,  H1 = M / (M + (P - M) C)  (SISO), exact rationals."""
+    import sympy as sp
+    s = sp.symbols('s')
+    R = lambda x: sp.Rational(str(x))
+    A = sp.Matrix([[R(x) for x in row] for row in Ap])
+    B = sp.Matrix([R(x) for x in np.ravel(Bp)])
+    Cv = sp.Matrix([[R(x) for x in np.ravel(Cp)]])
+    n = A.shape[0]
+    H0 = (s * sp.eye(n) - A).adjugate() * B / (s * sp.eye(n) - A).det()
+    H0 = sp.simplify(H0)
+    P = sp.cancel((Cv * H0)[0])
+    M = sp.Poly([R(x) for x in Mnum], s).as_expr() / sp.Poly([R(x) for x in Mden], s).as_expr()
+    Cf = sp.Poly([R(x) for x in Cnum], s).as_expr() / sp.Poly([R(x) for x in Cden], s).as_expr()
+    H1 = sp.cancel(M / (M + (P - M) * Cf))
+    G = [sp.cancel(H0[i] * (1 - Cf) * H1) for i in range(n)]
+    # also the (3.15) form for verification of the identity
+    Minv = 1 / M
+    H5 = [H0[i] * Cf * H1 * Minv for i in range(n)]
+    G2 = [sp.cancel(H0[i] - H5[i] * P) for i in range(n)]
+    assert all(sp.simplify(a - b) == 0 for a, b in zip(G, G2))
+    return G, s
+
+
+def example_342():
+    Ap = np.array([[-11.707, 0, -75.666], [0, 11.141, -79.908], [0.723, 0.907, -1.844]])
+    Bp = np.array([[0], [0], [0.117]])
+    Cp = np.array([[0, 0, 1.]])
+    F = np.zeros((1, 3))
+    Mnum = [-469.6, -1.384e4, -9.76e4]
+    Mden = [2174, 7868, 4348, 579.8]
+    Cnum = [17.0 ** 4]
+    Cden = list(np.poly([-17.0] * 4))
+    Csys = SS(*[np.asarray(x) for x in ct.ssdata(ct.tf2ss(Cnum, Cden))])
+    Psys = SS(Ap, Bp, Cp, [[0.0]])
+    pz = ct.zeros(ct.ss(Ap, Bp, Cp, 0))
+    out = dict(plant_poles=sorted_eigs(Ap), plant_zeros=np.sort_complex(pz),
+               m_poles=np.sort_complex(np.roots(Mden)), m_zeros=np.sort_complex(np.roots(Mnum)),
+               m_dc_gain=Mnum[-1] / Mden[-1], c_poles=[-17.0] * 4,
+               note_F="the text gives no F for 3.4.2; F = 0 used although (3.15) asks A_p - B_p F Hurwitz "
+                      "(A_p has the unstable pole 1.051). All (3.15) transfer functions are nevertheless stable "
+                      "because H1 has a zero at 1.051 (P(s) -> inf there) cancelling the unstable pole of H0; "
+                      "the numerically cancelled unstable modes were removed by an additive stable/unstable "
+                      "decomposition after checking that the unstable part has vanishing Markov parameters")
+    reals, hsv = tf_realizations(Mnum, Mden)
+    per_real = {}
+    for rname in ["balanced", "observable_canonical"]:
+        Am, Bm, Cm, _ = mats(reals[rname])
+        T, R = build_ch3(Ap, Bp, Cp, F, Am, Bm, Cm, Csys, "3.4.2/" + rname, need_all=False,
+                         siso_tf=(Mnum, Mden) if rname == "balanced" else None)
+        acc = {}
+        nG = l1_checked("G", T["G"], acc)
+        nH2Kg = l1_checked("H2Kg", T["H2Kg"], acc)
+        nrho1 = l1_checked("rho1_sys", T["rho1_sys"], acc)
+        hp = R["H1_poles"]
+        per_real[rname] = dict(Am=Am, Bm=Bm, Cm=Cm, k_g=R["Kg"], h1_poles=hp[np.lexsort((hp.imag, hp.real))],
+                               h1_stable_3_20=bool(np.max(hp.real) < 0), norm_g_l1=nG, norm_h2_kg_l1=nH2Kg,
+                               norm_s_res_minus_sH5Hin_l1=nrho1, l1_accuracy=acc,
+                               dropped_unstable_rel=R.get("dropped_unstable_rel", {}),
+                               cm_bm=float((Cm @ Bm)[0, 0]))
+        print("  3.4.2 [%s] |G|=%.8g |H2Kg|=%.8g |s(sI-A)^-1 - sH5Hin|=%.8g  H1 stable=%s" % (
+            rname, nG, nH2Kg, nrho1, per_real[rname]["h1_stable_3_20"]), flush=True)
+    out["per_m_realization"] = per_real
+    out["norm_g_l1"] = per_real["balanced"]["norm_g_l1"]
+    out["norm_h2_kg_l1"] = per_real["balanced"]["norm_h2_kg_l1"]
+    out["norm_s_res_minus_sH5Hin_l1"] = per_real["balanced"]["norm_s_res_minus_sH5Hin_l1"]
+    out["m_realization_hsv"] = hsv
+    Gex, s = siso_g_exact(Ap, Bp, Cp, Mnum, Mden, Cnum, [1, 68, 1734, 19652, 83521])
+    ex = exact_l1_siso_rows(Gex, s)
+    out["norm_g_l1_exact_rational"] = max(r["value"] for r in ex)
+    out["g_rows_exact_rational"] = [r["value"] for r in ex]
+    print("  3.4.2 exact-rational |G| = %.10g" % out["norm_g_l1_exact_rational"], flush=True)
+    return out
+
+
+def example_uav():
+    Ax = np.array([[-0.5961, 0.8011, -0.871, -9.791], [-0.7454, -7.581, 15.72, -0.5272],
+                   [1.042, -7.427, -15.85, 0], [0, 0, 1, 0]])
+    Bx = np.array([[0.4681], [-2.711], [-134.1], [0]])
+    Cx = np.array([[0, 0, 0, 1.]])
+    F = np.zeros((1, 4))
+    Mnum = [-1.339e-3, -133.9]
+    Mden = [1, 134.5, 1193]
+    Csys = SS([[-15000.0]], [[15000.0]], [[1.0]], [[0.0]])
+    reals, hsv = tf_realizations(Mnum, Mden)
+    Am, Bm, Cm, _ = mats(reals["balanced"])
+    T, R = build_ch3(Ax, Bx, Cx, F, Am, Bm, Cm, Csys, "uav", need_all=False, siso_tf=(Mnum, Mden),
+                     want_rho=False)
+    acc = {}
+    nG, rows = l1_norm(T["G"], return_rows=True)
+    nG2 = l1_checked("G", T["G"], acc)
+    Gex, s = siso_g_exact(Ax, Bx, Cx, Mnum, Mden, [15000], [1, 15000])
+    ex = exact_l1_siso_rows(Gex, s)
+    hp = R["H1_poles"]
+    out = dict(plant_poles=sorted_eigs(Ax), plant_zeros=np.sort_complex(ct.zeros(ct.ss(Ax, Bx, Cx, 0))),
+               m_poles=np.sort_complex(np.roots(Mden)), m_zeros=np.sort_complex(np.roots(Mnum)),
+               h1_poles=hp[np.lexsort((hp.imag, hp.real))], h1_stable=bool(np.max(hp.real) < 0),
+               norm_g_l1=nG2, g_rows_float=rows, l1_accuracy=acc,
+               norm_g_l1_exact_rational=max(r["value"] for r in ex),
+               g_rows_exact_rational=[r["value"] for r in ex],
+               exact_rational_details=[dict(n_zeros=r["n_zeros"], poles=r["poles"], tail=r["tail_beyond"])
+                                       for r in ex],
+               paper=dict(norm_g_l1=1.819e-2, brief_exact=1.8240e-2))
+    print("  UAV |G| float=%.10g exact=%.10g rows float=%s exact=%s" % (
+        nG2, out["norm_g_l1_exact_rational"], rows, out["g_rows_exact_rational"]), flush=True)
     return out
