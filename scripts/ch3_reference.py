@@ -806,6 +806,25 @@ def example_341():
                                 norm2_lam_t_p_bm=LQ["norm_LPB"], per_ts=per_ts)
     out["sqrt_p_choices"] = per_sqrt
     out["per_ts"] = per_sqrt["symmetric"]["per_ts"]
+    # largest Ts with gamma_0 < gamma_bar_0 (secant/bisection in log Ts; gamma_0 ~ linear in Ts)
+    LQ = lambda_quantities(Am, Bm, Cm, Q, sqrtm_choices(P)["symmetric"])
+    g = lambda ts: sd_quantities(ts, Am, Bm, Cm, LQ, T["O"], nrm, Lrho, rho_r, L0, Mr, rho0, gbar0, gbar1,
+                                 Psi_fn)["gamma_0"] - gbar0
+    lo, hi = 1e-9, 1e-7
+    flo, fhi = g(lo), g(hi)
+    for _ in range(40):
+        mid = math.sqrt(lo * hi)
+        fm = g(mid)
+        if fm < 0:
+            lo, flo = mid, fm
+        else:
+            hi, fhi = mid, fm
+        if hi / lo < 1 + 1e-6:
+            break
+    out["ts_max_for_gamma0_lt_gbar0"] = lo
+    dcrit = sd_quantities(lo, Am, Bm, Cm, LQ, T["O"], nrm, Lrho, rho_r, L0, Mr, rho0, gbar0, gbar1, Psi_fn)
+    out["at_ts_max"] = dict(gamma_0=dcrit["gamma_0"], omega_1=dcrit["omega_1"], cond_3_37=dcrit["cond_3_37"])
+    print("  Ts* (gamma0 = gbar0) = %.6g, Omega1 there = %.6g" % (lo, dcrit["omega_1"]), flush=True)
     out["paper"] = dict(norm_g_l1=0.256, rho_1=20.549, rho_2=9.633, l1_condition_rhs=8.492, l_rho_r=0.1172,
                         gamma_0_ts_1e_7=0.0956, omega_1_ts_1e_7=8.996e4)
     return out
@@ -991,3 +1010,59 @@ def example_uav():
     print("  UAV |G| float=%.10g exact=%.10g rows float=%s exact=%s" % (
         nG2, out["norm_g_l1_exact_rational"], rows, out["g_rows_exact_rational"]), flush=True)
     return out
+
+
+def main():
+    t0 = time.time()
+    print("== 3.4.1 F-16 lateral", flush=True)
+    ex1 = example_341()
+    print("== 3.4.2 F-16 flight-path angle", flush=True)
+    ex2 = example_342()
+    print("== 4.4.1 UAV", flush=True)
+    ex3 = example_uav()
+    res = dict(
+        description="Independent Python reference for Chapter-3 design quantities (scripts/ch3_reference.py). "
+                    "Keys named after the symbols; per_ts keyed by Ts. L1 norm = max over rows of "
+                    "sum_j int|h_ij| + sum_j |d_ij|.",
+        conventions=dict(
+            l_rho_r="(3.18) with delta = rho_r: (gbar1 + rho_r)/rho_r * (K_delta + ||F||_inf)",
+            sqrt_p="primary: symmetric positive square root of P; also reported: upper Cholesky factor R, P = R'R. "
+                   "With orthonormal D both give Lambda's that differ by blockdiag(I, orthogonal), so every "
+                   "quantity in (3.26)-(3.35) is identical (checked numerically)",
+            d="orthonormal rows spanning the left null space condition D (C_m sqrtP^{-1})' = 0 (scipy null_space), "
+              "hence P2 = (D D')^{-1} = I",
+            gamma_0="as printed in (3.34)-(3.35), with lambda_max(P2); gamma_0_with_lambda_min_P2 also given "
+                    "(identical here since P2 = I)",
+            maxima="beta_1, beta_2, alpha_1: 401-point grid on [0,Ts] + bounded scalar refinement; beta_3, beta_4, "
+                   "alpha_2: integrands are nonnegative so max over t in [0,Ts] is attained at t = Ts; "
+                   "integrals by composite Gauss-Legendre (16 panels x 24 nodes, checked against 8 x 16)",
+            norms_inf_2="||.||_inf on matrices = induced inf-norm (max abs row sum); ||.||_2 = spectral norm",
+            e_am_ts_minus_i="A_m * int_0^Ts e^{A_m s} ds from one expm of [[A_m, I],[0, 0]] Ts (no cancellation)",
+        ),
+        l1_method="exact interval integrals of h(t) = C e^{At} B from the augmented expm on a grid of geometric "
+                  "octaves (>=256 steps per octave, dt <= 0.04/|lambda| of modes still alive); intervals with a "
+                  "sign change split at the zero (brentq on a 50-term Taylor series of c e^{A tau} x_k); horizon "
+                  "46/|Re lambda_slowest|; convergence check against a 2x finer grid (512/octave, 0.02/|lambda|)",
+        ex_3_4_1=ex1, ex_3_4_2=ex2, ex_4_4_1_uav=ex3,
+        verification_log={k: v for k, v in VERIFY_LOG},
+        runtime_s=time.time() - t0,
+    )
+    # flat top-level keys for the 3.4.1 example (as in the brief)
+    for k in ["norm_g_l1", "rho_1", "rho_2", "l1_condition_rhs", "l_rho_r", "rho_ur", "rho_delta", "k_g"]:
+        res[k] = ex1[k]
+    res["per_ts"] = {ts: {k: d[k] for k in ["gamma_0", "omega_1", "omega_2", "upsilon", "psi", "gamma_fn",
+                                             "alpha_1", "alpha_2", "theta", "kappa", "beta_1", "beta_2",
+                                             "beta_3", "beta_4", "delta_1", "delta_2", "varsigma",
+                                             "cond_3_37"]}
+                     for ts, d in ex1["per_ts"].items()}
+    sym = ex1["sqrt_p_choices"]["symmetric"]
+    res["p1"] = sym["p1"]
+    res["p2"] = sym["p2"]
+    os.makedirs(os.path.dirname(OUT_JSON), exist_ok=True)
+    with open(OUT_JSON, "w") as fh:
+        json.dump(tolist(res), fh, indent=1, sort_keys=False)
+    print("wrote", OUT_JSON, "in %.0fs" % (time.time() - t0))
+
+
+if __name__ == "__main__":
+    main()
