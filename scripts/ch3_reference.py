@@ -819,7 +819,7 @@ def example_341():
             lo, flo = mid, fm
         else:
             hi, fhi = mid, fm
-        if hi / lo < 1 + 1e-6:
+        if hi / lo < 1 + 1e-5:
             break
     out["ts_max_for_gamma0_lt_gbar0"] = lo
     dcrit = sd_quantities(lo, Am, Bm, Cm, LQ, T["O"], nrm, Lrho, rho_r, L0, Mr, rho0, gbar0, gbar1, Psi_fn)
