@@ -1,1 +1,156 @@
-//! (under construction)
+//! The H2 norm of a stable model, from its controllability Gramian.
+//!
+//! **Hand-written**: no Rust crate computes system norms; this uses the Bartels–Stewart solvers
+//! of [`crate::lyapunov`].
+//!
+//! * Continuous time: ‖G‖₂² = (1/2π) ∫ trace G(jω)ᴴ G(jω) dω = ∫₀^∞ trace(g(t)ᵀ g(t)) dt
+//!   = trace(C W_c Cᵀ), with A W_c + W_c Aᵀ + B Bᵀ = 0. Finite only for D = 0.
+//! * Discrete time: ‖G‖₂² = Σ_{k≥0} trace(g[k]ᵀ g[k]) = trace(C W_c Cᵀ + D Dᵀ), with
+//!   A W_c Aᵀ − W_c + B Bᵀ = 0 (the sample-based definition, g[0] = D, g[k] = C A^{k−1} B; the
+//!   sample time does not enter — as python-control's `norm(sys, 2)`).
+
+use crate::lyapunov::{dlyap, lyap};
+use crate::{LtiError, Result, StateSpace};
+
+/// H2 norm of a stable model: continuous √trace(C W_c Cᵀ) (requires D = 0), discrete
+/// √trace(C W_c Cᵀ + D Dᵀ), with W_c the controllability Gramian of the model's domain.
+///
+/// A static gain (n = 0) has norm 0 in continuous time if D = 0 and ‖D‖_F in discrete time.
+///
+/// # Errors
+/// [`LtiError::Invalid`] `("H2 norm is infinite: D ≠ 0")` for a continuous model with D ≠ 0;
+/// [`LtiError::Unstable`] for unstable models (the norm is infinite or undefined);
+/// Lyapunov-solver errors.
+pub fn h2_norm(sys: &StateSpace) -> Result<f64> {
+    let d = sys.d();
+    if sys.is_continuous() && d.iter().any(|&x| x != 0.0) {
+        return Err(LtiError::Invalid("H2 norm is infinite: D ≠ 0".into()));
+    }
+    sys.require_stable("H2 norm")?;
+    let dd = d.norm_squared();
+    if sys.order() == 0 {
+        return Ok(dd.sqrt());
+    }
+    let (a, b, c) = (sys.a(), sys.b(), sys.c());
+    let q = b * b.transpose();
+    let wc = if sys.is_continuous() {
+        lyap(a, &q)?
+    } else {
+        dlyap(a, &q)?
+    };
+    let tr = (c * wc * c.transpose()).trace();
+    let total = if sys.is_continuous() { tr } else { tr + dd };
+    // W_c ⪰ 0, so a negative trace can only be rounding.
+    Ok(total.max(0.0).sqrt())
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+    use crate::{Domain, Mat};
+
+    fn siso(a: &[f64], b: &[f64], c: &[f64], d: f64) -> StateSpace {
+        let n = b.len();
+        StateSpace::new(
+            Mat::from_row_slice(n, n, a),
+            Mat::from_row_slice(n, 1, b),
+            Mat::from_row_slice(1, n, c),
+            Mat::from_element(1, 1, d),
+        )
+        .unwrap()
+    }
+
+    #[test]
+    fn first_order() {
+        // ‖1/(s+a)‖₂ = 1/√(2a)
+        for a in [0.1, 1.0, 7.5, 1e4] {
+            let g = siso(&[-a], &[1.0], &[1.0], 0.0);
+            let v = h2_norm(&g).unwrap();
+            assert!(
+                (v - 1.0 / (2.0 * a).sqrt()).abs() < 1e-14 / a.sqrt(),
+                "a={a}: {v}"
+            );
+        }
+    }
+
+    #[test]
+    fn second_order() {
+        // ‖ω²/(s² + 2ζωs + ω²)‖₂² = ω/(4ζ)
+        for (w, z) in [(1.0, 0.5), (3.0, 0.05), (10.0, 1.5)] {
+            let g = siso(
+                &[0.0, 1.0, -w * w, -2.0 * z * w],
+                &[0.0, 1.0],
+                &[w * w, 0.0],
+                0.0,
+            );
+            let v = h2_norm(&g).unwrap();
+            let e = (w / (4.0 * z)).sqrt();
+            assert!((v - e).abs() < 1e-12 * e, "ω={w}, ζ={z}: {v} vs {e}");
+        }
+    }
+
+    #[test]
+    fn discrete_first_order() {
+        // G(z) = d + c b/(z − a): ‖G‖₂² = d² + (cb)² / (1 − a²)
+        let (a, b, c, d) = (0.8, 2.0, 0.5, 0.3);
+        let g = StateSpace::new_discrete(
+            Mat::from_element(1, 1, a),
+            Mat::from_element(1, 1, b),
+            Mat::from_element(1, 1, c),
+            Mat::from_element(1, 1, d),
+            0.05,
+        )
+        .unwrap();
+        let e = (d * d + (c * b).powi(2) / (1.0 - a * a)).sqrt();
+        assert!((h2_norm(&g).unwrap() - e).abs() < 1e-14);
+    }
+
+    fn mimo(a: &[f64]) -> (Mat, Mat, Mat, Mat) {
+        (
+            Mat::from_row_slice(3, 3, a),
+            Mat::from_row_slice(3, 2, &[1.0, 0.0, 0.0, 1.0, 1.0, -1.0]),
+            Mat::from_row_slice(2, 3, &[1.0, 0.0, 1.0, 0.0, 2.0, -1.0]),
+            Mat::from_row_slice(2, 2, &[0.5, 0.0, 0.2, -0.3]),
+        )
+    }
+
+    #[test]
+    fn mimo_vs_python_control() {
+        // A=[[-1,2,0],[-2,-1,1],[0,.5,-4]]; B=[[1,0],[0,1],[1,-1]]; C=[[1,0,1],[0,2,-1]]
+        // python3 -c "import control; print(control.norm(control.ss(A,B,C,0),2))"
+        // → 1.8283969325710832
+        let (a, b, c, _) = mimo(&[-1.0, 2.0, 0.0, -2.0, -1.0, 1.0, 0.0, 0.5, -4.0]);
+        let g = StateSpace::new_strictly_proper(a, b, c).unwrap();
+        assert!((h2_norm(&g).unwrap() - 1.8283969325710832).abs() < 1e-12);
+        // Discrete, Ad=[[.5,.2,0],[-.3,.6,.1],[0,.1,-.4]], D=[[.5,0],[.2,-.3]], dt=0.1:
+        // control.norm(control.ss(Ad,B,C,D,0.1),2) → 4.214632261613122
+        let (a, b, c, d) = mimo(&[0.5, 0.2, 0.0, -0.3, 0.6, 0.1, 0.0, 0.1, -0.4]);
+        let g = StateSpace::new_discrete(a, b, c, d, 0.1).unwrap();
+        assert!((h2_norm(&g).unwrap() - 4.214632261613122).abs() < 1e-12);
+    }
+
+    #[test]
+    fn errors_and_static_gains() {
+        let g = siso(&[-1.0], &[1.0], &[1.0], 0.5);
+        assert!(matches!(h2_norm(&g), Err(LtiError::Invalid(m)) if m.contains("D ≠ 0")));
+        let u = siso(&[0.5], &[1.0], &[1.0], 0.0);
+        assert!(matches!(h2_norm(&u), Err(LtiError::Unstable { .. })));
+        let ud = StateSpace::new_discrete(
+            Mat::from_element(1, 1, 1.5),
+            Mat::from_element(1, 1, 1.0),
+            Mat::from_element(1, 1, 1.0),
+            Mat::zeros(1, 1),
+            1.0,
+        )
+        .unwrap();
+        assert!(matches!(h2_norm(&ud), Err(LtiError::Unstable { .. })));
+        let s = StateSpace::static_gain(Mat::zeros(2, 3), Domain::Continuous).unwrap();
+        assert_eq!(h2_norm(&s).unwrap(), 0.0);
+        let s = StateSpace::static_gain(
+            Mat::from_row_slice(1, 2, &[3.0, 4.0]),
+            Domain::Discrete { ts: 1.0 },
+        )
+        .unwrap();
+        assert!((h2_norm(&s).unwrap() - 5.0).abs() < 1e-15);
+    }
+}
