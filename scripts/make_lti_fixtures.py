@@ -330,6 +330,32 @@ def h2_ref(a, b, c, d, ts):
     return v
 
 
+def hsv_ref(a, b, c, d, ts):
+    """Hankel singular values, decreasing: control.hsvd (continuous; slycot ab13ad) checked against
+    the singular values of Lo^T Lc (Wc = Lc Lc^T, Wo = Lo Lo^T from scipy's Lyapunov solvers); the scipy value only for discrete time
+    (control.hsvd is continuous-only in 0.10.2)."""
+    if a.shape[0] == 0:
+        return []
+    if ts is None:
+        wc = sla.solve_continuous_lyapunov(a, -b @ b.T)
+        wo = sla.solve_continuous_lyapunov(a.T, -c.T @ c)
+    else:
+        wc = sla.solve_discrete_lyapunov(a, b @ b.T)
+        wo = sla.solve_discrete_lyapunov(a.T, c.T @ c)
+
+    def sqrt_factor(w):  # W = L L^T for a symmetric PSD W (tiny negative eigenvalues clipped)
+        lam, v = np.linalg.eigh(0.5 * (w + w.T))
+        return v * np.sqrt(np.maximum(lam, 0.0))
+
+    ev = np.linalg.svd(sqrt_factor(wo).T @ sqrt_factor(wc), compute_uv=False)
+    cross = None
+    if ts is None:
+        hs = np.asarray(control.hsvd(control.ss(a, b, c, d)), float)
+        cross = float(np.max(np.abs(hs - ev)) / hs[0])
+        ev = hs
+    return [float(x) for x in ev], cross
+
+
 def l1_continuous(a, b, c, d):
     """L1 norm of a stable continuous system: per output row i, sum_j int_0^inf |h_ij| + |d_ij|.
 
@@ -383,10 +409,15 @@ def l1_continuous(a, b, c, d):
         capow.append(capow[-1] @ a / q)
     capow = np.array(capow)                 # (nq, p, n)
 
+    def exact(i, j, k, s):  # h_ij(t_k + s) through a fresh exponential
+        return float(c[i] @ sla.expm(a * s) @ XG[k][:, j])
+
     def local_root(i, j, k, s_lo, s_hi):
         coef = (capow[:, i, :] @ XG[k][:, j])[::-1]  # highest power first
-        return tg[k] + sopt.brentq(lambda s: np.polyval(coef, s), s_lo, s_hi, xtol=1e-16,
-                                   rtol=4 * EPS)
+        f = lambda s: np.polyval(coef, s)
+        if not f(s_lo) * f(s_hi) < 0:  # Taylor polynomial not accurate here (large |A| dt)
+            f = lambda s: exact(i, j, k, s)
+        return tg[k] + sopt.brentq(f, s_lo, s_hi, xtol=1e-16, rtol=4 * EPS)
 
     rows, err = np.zeros(p), np.zeros(p)
     for i in range(p):
@@ -407,7 +438,7 @@ def l1_continuous(a, b, c, d):
                 s0, w = sg[k], tg[k + 1] - tg[k - 1]
                 r = sopt.minimize_scalar(lambda s: s0 * np.polyval(coef, s), bounds=(0.0, w),
                                          method="bounded", options={"xatol": 1e-14})
-                if s0 * r.fun < 0:
+                if s0 * r.fun < 0 and s0 * exact(i, j, k - 1, r.x) < 0:
                     roots.append(local_root(i, j, k - 1, 0.0, r.x))
                     roots.append(local_root(i, j, k - 1, r.x, w))
             pts = sorted(roots) + [tg[-1]]
@@ -509,7 +540,12 @@ def reference(sysd):
     if stable:
         g, f = hinf_ref(a, b, c, d, ts)
         rec["hinf"] = {"value": g, "freq": f if math.isfinite(f) else None}
-        rec["hsv"] = [float(x) for x in control.hsvd(control.ss(a, b, c, d, ts or 0))] if n else []
+        rec["hsv"], cross = hsv_ref(a, b, c, d, ts) if n else ([], None)
+        if cross is not None:
+            rec["hsv_crosscheck_err"] = cross  # |ab13ad - scipy| / largest HSV
+            if cross > 1e-10:
+                print(f"  {sysd['name']}: HSV ab13ad vs scipy differ by {cross:.2e} x hsv[0]")
+                tol["hsv"] = max(tol["hsv"], 10 * cross)
         if ts is None:
             if n:
                 v, rows, err, hor = l1_continuous(a, b, c, d)
