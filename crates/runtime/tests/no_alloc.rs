@@ -1,0 +1,102 @@
+//! Verifies that [`SdL1Controller::step`] performs zero heap allocations.
+//!
+//! A counting `#[global_allocator]` wraps `std::alloc::System`; this test binary runs without
+//! the libtest harness (`harness = false`) so that no other thread allocates concurrently.
+
+use std::alloc::{GlobalAlloc, Layout, System};
+use std::sync::atomic::{AtomicUsize, Ordering};
+
+use l1sd_runtime::{Controller, SdL1Controller, SdL1Matrices, SdL1Params};
+
+struct Counting;
+
+static ALLOCS: AtomicUsize = AtomicUsize::new(0);
+static DEALLOCS: AtomicUsize = AtomicUsize::new(0);
+
+// SAFETY: forwards every call unchanged to `System`, only counting them.
+unsafe impl GlobalAlloc for Counting {
+    unsafe fn alloc(&self, layout: Layout) -> *mut u8 {
+        ALLOCS.fetch_add(1, Ordering::SeqCst);
+        unsafe { System.alloc(layout) }
+    }
+    unsafe fn alloc_zeroed(&self, layout: Layout) -> *mut u8 {
+        ALLOCS.fetch_add(1, Ordering::SeqCst);
+        unsafe { System.alloc_zeroed(layout) }
+    }
+    unsafe fn dealloc(&self, ptr: *mut u8, layout: Layout) {
+        DEALLOCS.fetch_add(1, Ordering::SeqCst);
+        unsafe { System.dealloc(ptr, layout) }
+    }
+    unsafe fn realloc(&self, ptr: *mut u8, layout: Layout, new_size: usize) -> *mut u8 {
+        ALLOCS.fetch_add(1, Ordering::SeqCst);
+        unsafe { System.realloc(ptr, layout, new_size) }
+    }
+}
+
+#[global_allocator]
+static GLOBAL: Counting = Counting;
+
+fn mat(rows: usize, cols: usize, seed: f64, scale: f64) -> Vec<f64> {
+    (0..rows * cols)
+        .map(|k| ((k as f64) * 0.77 + seed).sin() * scale)
+        .collect()
+}
+
+fn main() {
+    let (q, n_m, v) = (2, 4, 6);
+    let params = SdL1Params::new(
+        q,
+        n_m,
+        v,
+        SdL1Matrices {
+            phi_o: mat(v, v, 0.1, 0.9 / v as f64),
+            g_o: mat(v, n_m, 0.2, 0.5),
+            c_o: mat(q, v, 0.3, 0.5),
+            k_g: mat(q, q, 0.4, 1.0),
+            phi_m: mat(n_m, n_m, 0.5, 0.9 / n_m as f64),
+            gamma_m: mat(n_m, n_m, 0.6, 0.1),
+            b_m: mat(n_m, q, 0.7, 0.5),
+            c_m: mat(q, n_m, 0.8, 0.5),
+            k_sigma: mat(n_m, q, 0.9, 1.0),
+            x_hat0: vec![0.1; n_m],
+        },
+    )
+    .expect("valid params");
+    let mut ctrl = SdL1Controller::new(params);
+    let mut u = [0.0; 2];
+    let bad_u = &mut [0.0; 3];
+    let ys: Vec<[f64; 2]> = (0..10_000)
+        .map(|i| [(i as f64 * 0.01).sin(), 0.05])
+        .collect();
+    let r = [0.2, -0.1];
+
+    let a0 = ALLOCS.load(Ordering::SeqCst);
+    let d0 = DEALLOCS.load(Ordering::SeqCst);
+    let mut ok = 0usize;
+    let mut faults = 0usize;
+    for (i, y) in ys.iter().enumerate() {
+        // Mix in the fault paths too: non-finite input, wrong length, latch + reset.
+        let res = match i % 1000 {
+            500 => ctrl.step(&[f64::NAN, 0.0], &r, &mut u),
+            501 => ctrl.step(y, &r, bad_u),
+            700 => ctrl.step(&[f64::MAX, f64::MAX], &r, &mut u),
+            _ => Controller::step(&mut ctrl, y, &r, &mut u),
+        };
+        match res {
+            Ok(()) => ok += 1,
+            Err(_) => faults += 1,
+        }
+        if i % 1000 == 800 {
+            ctrl.reset();
+        }
+    }
+    let allocs = ALLOCS.load(Ordering::SeqCst) - a0;
+    let deallocs = DEALLOCS.load(Ordering::SeqCst) - d0;
+    std::hint::black_box(&u);
+    println!(
+        "no_alloc: 10000 step calls ({ok} ok, {faults} faults): {allocs} allocations, {deallocs} deallocations"
+    );
+    assert_eq!(allocs, 0, "step must not allocate");
+    assert_eq!(deallocs, 0, "step must not deallocate");
+    assert!(ok > 8000 && faults > 1000, "exercise both paths");
+}
