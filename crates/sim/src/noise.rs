@@ -25,7 +25,7 @@ pub struct NoiseConfig {
 ///
 /// Values are drawn in order `k = 0, 1, 2, …`, channel by channel, so the signal depends only
 /// on `(psd, sample_time, seed)` — not on when or how often it is queried.
-#[derive(Debug, Clone)]
+#[derive(Debug)]
 pub struct BandLimitedNoise {
     rng: StdRng,
     std_dev: Vec<f64>,

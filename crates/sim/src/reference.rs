@@ -110,7 +110,13 @@ impl Reference {
         match self {
             Reference::Constant(v) => finite(v),
             Reference::Step { times, values } => {
-                same("step times", times.len())?;
+                if times.len() != values.len() {
+                    return Err(SimError::Dimension {
+                        what: "reference step times (one per value)".into(),
+                        expected: values.len(),
+                        got: times.len(),
+                    });
+                }
                 if values.is_empty() {
                     return Err(SimError::Config(
                         "step reference needs at least one value".into(),
