@@ -666,6 +666,43 @@ mod tests {
     }
 
     #[test]
+    fn cyclic_permutation_and_larger_sizes() {
+        // The cyclic shift P has all eigenvalues on the unit circle, the classic stall case of
+        // the plain Francis iteration. A = P/2: A Aᵀ = I/4, so dlyap(A, I) = (4/3) I.
+        let n = 6;
+        let p = Mat::from_fn(n, n, |i, j| if (i + 1) % n == j { 1.0 } else { 0.0 });
+        let x = dlyap(&(&p * 0.5), &Mat::identity(n, n)).unwrap();
+        assert!(
+            (&x - Mat::identity(n, n) * (4.0 / 3.0)).norm() < 1e-13,
+            "{x}"
+        );
+        // A = P − 2I: A + Aᵀ = P + Pᵀ − 4I; check by residual.
+        let a = &p - Mat::identity(n, n) * 2.0;
+        let q = Mat::identity(n, n);
+        let x = lyap(&a, &q).unwrap();
+        assert!(lyap_residual(&a, &x, &q) < 1e-14);
+        // n = 60 random.
+        let mut rng = Rng(4242);
+        let n = 60;
+        let a = stable(&mut rng, n);
+        let b = rng.mat(n, 4);
+        let q = &b * b.transpose();
+        let x = lyap(&a, &q).unwrap();
+        assert!(
+            lyap_residual(&a, &x, &q) < 1e-12,
+            "{}",
+            lyap_residual(&a, &x, &q)
+        );
+        let ad = &a * (0.9 / a.norm());
+        let x = dlyap(&ad, &q).unwrap();
+        assert!(
+            dlyap_residual(&ad, &x, &q) < 1e-12,
+            "{}",
+            dlyap_residual(&ad, &x, &q)
+        );
+    }
+
+    #[test]
     fn empty_and_invalid_inputs() {
         assert_eq!(
             lyap(&Mat::zeros(0, 0), &Mat::zeros(0, 0)).unwrap().shape(),

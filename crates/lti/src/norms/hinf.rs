@@ -343,6 +343,29 @@ mod tests {
     }
 
     #[test]
+    fn uncontrollable_lightly_damped_mode_is_ignored() {
+        // 1/(s + 1) ⊕ an uncontrollable mode −0.001 ± 10j: the norm stays 1 at ω = 0, although
+        // H(γ) has eigenvalues within 1e-4 of the imaginary axis.
+        let a = Mat::from_row_slice(
+            3,
+            3,
+            &[-1.0, 0.0, 0.0, 0.0, -0.001, 10.0, 0.0, -10.0, -0.001],
+        );
+        let b = Mat::from_row_slice(3, 1, &[1.0, 0.0, 0.0]);
+        let c = Mat::from_row_slice(1, 3, &[1.0, 1.0, 1.0]);
+        let g = StateSpace::new(a, b, c, Mat::zeros(1, 1)).unwrap();
+        let (v, w) = hinf_norm(&g).unwrap();
+        assert!((v - 1.0).abs() < 1e-12 && w == 0.0, "{v} {w}");
+        // Stiff: 1e4/(s + 1e4) · 1/(s + 0.1) → peak 10 at 0.
+        let a = Mat::from_row_slice(2, 2, &[-1e4, 0.0, 1.0, -0.1]);
+        let b = Mat::from_row_slice(2, 1, &[1e4, 0.0]);
+        let c = Mat::from_row_slice(1, 2, &[0.0, 1.0]);
+        let g = StateSpace::new(a, b, c, Mat::zeros(1, 1)).unwrap();
+        let (v, _) = hinf_norm(&g).unwrap();
+        assert!((v - 10.0).abs() < 1e-9 * 10.0, "{v}");
+    }
+
+    #[test]
     fn dense_grid_agreement() {
         // Random-ish 6-state MIMO: the norm dominates and nearly equals a dense grid maximum.
         let n = 6;
