@@ -265,11 +265,6 @@ impl StateSpace {
             self.domain,
         )
     }
-
-    /// The same matrices in another domain (used by discretization routines).
-    pub(crate) fn raw(a: Mat, b: Mat, c: Mat, d: Mat, domain: Domain) -> Self {
-        StateSpace { a, b, c, d, domain }
-    }
 }
 
 /// Builds a matrix from row-major nested vectors, checking that rows have equal length.
