@@ -44,7 +44,8 @@ fn bench_step(c: &mut Criterion) {
             k = k.wrapping_add(1);
             let y = [f64::from(k % 100) * 1e-3, 0.05];
             let res = ctrl.step(black_box(&y), black_box(&r), &mut u);
-            black_box((&u, res))
+            black_box(u[0]);
+            black_box(res)
         })
     });
 }

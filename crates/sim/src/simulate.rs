@@ -171,6 +171,11 @@ struct Rk4Work {
     k3: DVector<f64>,
     k4: DVector<f64>,
     xt: DVector<f64>,
+    d: DerivWork,
+}
+
+/// Scratch of [`deriv`]: total input `w = u + f`, uncertainty values `f`, exmex variables.
+struct DerivWork {
     w: DVector<f64>,
     f: Vec<f64>,
     vars: Vec<f64>,
@@ -183,10 +188,9 @@ fn deriv(
     x: &DVector<f64>,
     u: &[f64],
     out: &mut DVector<f64>,
-    w: &mut DVector<f64>,
-    f: &mut [f64],
-    vars: &mut Vec<f64>,
+    d: &mut DerivWork,
 ) -> Result<()> {
+    let DerivWork { w, f, vars } = d;
     for (wi, ui) in w.iter_mut().zip(u) {
         *wi = *ui;
     }
@@ -197,7 +201,7 @@ fn deriv(
         }
     }
     out.gemv(1.0, &plant.a, x, 0.0);
-    out.gemv(1.0, &plant.b, w, 1.0);
+    out.gemv(1.0, &plant.b, &*w, 1.0);
     Ok(())
 }
 
@@ -214,43 +218,16 @@ fn rk4(
     let h = (t1 - t0) / steps as f64;
     for k in 0..steps {
         let t = t0 + k as f64 * h;
-        deriv(plant, t, x, u, &mut s.k1, &mut s.w, &mut s.f, &mut s.vars)?;
+        deriv(plant, t, x, u, &mut s.k1, &mut s.d)?;
         s.xt.copy_from(x);
         s.xt.axpy(0.5 * h, &s.k1, 1.0);
-        deriv(
-            plant,
-            t + 0.5 * h,
-            &s.xt,
-            u,
-            &mut s.k2,
-            &mut s.w,
-            &mut s.f,
-            &mut s.vars,
-        )?;
+        deriv(plant, t + 0.5 * h, &s.xt, u, &mut s.k2, &mut s.d)?;
         s.xt.copy_from(x);
         s.xt.axpy(0.5 * h, &s.k2, 1.0);
-        deriv(
-            plant,
-            t + 0.5 * h,
-            &s.xt,
-            u,
-            &mut s.k3,
-            &mut s.w,
-            &mut s.f,
-            &mut s.vars,
-        )?;
+        deriv(plant, t + 0.5 * h, &s.xt, u, &mut s.k3, &mut s.d)?;
         s.xt.copy_from(x);
         s.xt.axpy(h, &s.k3, 1.0);
-        deriv(
-            plant,
-            t + h,
-            &s.xt,
-            u,
-            &mut s.k4,
-            &mut s.w,
-            &mut s.f,
-            &mut s.vars,
-        )?;
+        deriv(plant, t + h, &s.xt, u, &mut s.k4, &mut s.d)?;
         x.axpy(h / 6.0, &s.k1, 1.0);
         x.axpy(h / 3.0, &s.k2, 1.0);
         x.axpy(h / 3.0, &s.k3, 1.0);
@@ -350,9 +327,11 @@ where
         k3: DVector::zeros(n),
         k4: DVector::zeros(n),
         xt: DVector::zeros(n),
-        w: DVector::zeros(m),
-        f: vec![0.0; m],
-        vars: Vec::with_capacity(n + 1),
+        d: DerivWork {
+            w: DVector::zeros(m),
+            f: vec![0.0; m],
+            vars: Vec::with_capacity(n + 1),
+        },
     };
 
     for i in 0..total {
