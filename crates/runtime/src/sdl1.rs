@@ -119,13 +119,13 @@ impl SdL1Params {
 #[derive(Debug, Clone)]
 pub struct SdL1Controller {
     p: SdL1Params,
-    /// x_u[i] (v), state of the control law (3.8).
+    /// `x_u[i]` (v), state of the control law (3.8).
     x_u: Vec<f64>,
-    /// x̂[i] (n_m), predictor state (3.9).
+    /// `x̂[i]` (n_m), predictor state (3.9).
     x_hat: Vec<f64>,
-    /// σ̂[i−1] (n_m), last adaptive estimate (3.13).
+    /// `σ̂[i−1]` (n_m), last adaptive estimate (3.13).
     sigma: Vec<f64>,
-    /// u_d[i−1] (q), last good control (3.8).
+    /// `u_d[i−1]` (q), last good control (3.8).
     u: Vec<f64>,
     // Scratch buffers (candidate next values; committed only when all finite).
     y_tilde: Vec<f64>,
@@ -303,19 +303,19 @@ impl SdL1Controller {
     pub fn params(&self) -> &SdL1Params {
         &self.p
     }
-    /// σ̂[i] of the last successful step (3.13); zero after reset.
+    /// `σ̂[i]` of the last successful step (3.13); zero after reset.
     pub fn sigma_hat(&self) -> &[f64] {
         &self.sigma
     }
-    /// Current predictor state x̂ (= x̂[i+1] after step `i`; x̂[0] after reset) (3.9).
+    /// Current predictor state x̂ (= `x̂[i+1]` after step `i`; `x̂[0]` after reset) (3.9).
     pub fn x_hat(&self) -> &[f64] {
         &self.x_hat
     }
-    /// Current control-law state x_u (= x_u[i+1] after step `i`; 0 after reset) (3.8).
+    /// Current control-law state x_u (= `x_u[i+1]` after step `i`; 0 after reset) (3.8).
     pub fn x_u(&self) -> &[f64] {
         &self.x_u
     }
-    /// Last good control u_d[i] (3.8); zero after reset.
+    /// Last good control `u_d[i]` (3.8); zero after reset.
     pub fn last_u(&self) -> &[f64] {
         &self.u
     }
