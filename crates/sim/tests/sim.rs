@@ -438,3 +438,51 @@ fn hook_faults_and_validation() {
     .unwrap_err();
     assert!(matches!(e, SimError::NonFiniteState { .. }), "{e}");
 }
+
+/// F-16 lateral plant of §3.4.1 with the dissertation's input uncertainties, open loop
+/// (u = 0) with the sigmoid command (3.99): RK4 sub-step convergence and run time.
+#[test]
+fn f16_lateral_open_loop_convergence() {
+    let a = DMatrix::from_row_slice(
+        4,
+        4,
+        &[
+            -0.3320, 0.064, 0.0364, -0.9917, 0.0, 0.0, 1.0, 0.0393, -30.6490, 0.0, -3.6784, 0.6646,
+            8.5395, 0.0, -0.0254, -0.4764,
+        ],
+    );
+    let b = DMatrix::from_row_slice(
+        4,
+        2,
+        &[0.0, 0.0, 0.0, 0.0, -0.7331, 0.1315, -0.0319, -0.0620],
+    );
+    let c = DMatrix::from_row_slice(2, 4, &[1.0, 0.0, 0.0, 0.0, 0.0, 1.0, 0.0, 0.0]);
+    let plant = Plant::new(a, b, c)
+        .unwrap()
+        .with_uncertainty(&[
+            "0.01*(abs(x1)+abs(x2)+x3*cos(4*t)) + 0.02*x4*sin(t) + 0.25*cos(0.8*t)",
+            "0.01*(abs(x3)+abs(x4)+x2*cos(0.7*t)) + 0.02*x4*sin(4*t) + 0.25*sin(1.1*t)",
+        ])
+        .unwrap();
+    let run = |substeps: usize| {
+        let mut ctrl = StaticGain::new(2, 2, 2, vec![0.0; 4], vec![0.0; 4]).unwrap();
+        let mut cfg = SimConfig::new(0.01, 50.0, vec![0.0, 0.06, 0.02, -0.02]);
+        cfg.substeps = substeps;
+        cfg.delay = 0.015;
+        let t0 = std::time::Instant::now();
+        let tr = simulate(&plant, &mut ctrl, &cfg, &Reference::sigmoid_3_99(), None).unwrap();
+        (tr, t0.elapsed())
+    };
+    let (a20, el) = run(20);
+    let (a40, _) = run(40);
+    let diff = a20
+        .x
+        .iter()
+        .zip(&a40.x)
+        .flat_map(|(p, q)| p.iter().zip(q).map(|(u, v)| (u - v).abs()))
+        .fold(0.0, f64::max);
+    eprintln!("F-16 open loop 50 s, Ts = 0.01, 20 substeps: {el:?}; max |x20 − x40| = {diff:e}");
+    assert_eq!(a20.len(), 5001);
+    assert!(diff < 1e-9);
+    assert!((a20.r[800][0] - Reference::sigmoid_3_99().eval(8.0)[0]).abs() < 1e-15);
+}
