@@ -29,6 +29,8 @@ pub struct SimConfig {
 impl SimConfig {
     /// Default number of RK4 sub-steps per sample.
     pub const DEFAULT_SUBSTEPS: usize = 20;
+    /// Upper bound on the number of samples of one run (guards the trace allocation).
+    pub const MAX_SAMPLES: usize = 100_000_000;
 
     /// `ts`, `duration`, `x0`; no delay, no noise, [`SimConfig::DEFAULT_SUBSTEPS`] sub-steps.
     pub fn new(ts: f64, duration: f64, x0: Vec<f64>) -> Self {
@@ -61,6 +63,13 @@ impl SimConfig {
         pos("ts", self.ts, true)?;
         pos("duration", self.duration, false)?;
         pos("delay", self.delay, false)?;
+        if self.duration / self.ts > Self::MAX_SAMPLES as f64 {
+            return Err(SimError::Config(format!(
+                "duration/ts = {} exceeds the limit of {} samples",
+                self.duration / self.ts,
+                Self::MAX_SAMPLES
+            )));
+        }
         if self.substeps == 0 {
             return Err(SimError::Config("substeps must be >= 1".into()));
         }

@@ -421,6 +421,10 @@ fn hook_faults_and_validation() {
         }),
         SimError::Config(_)
     ));
+    assert!(matches!(
+        bad(SimConfig::new(1e-9, 1e9, vec![0.0])),
+        SimError::Config(_)
+    ));
     let r2 = Reference::Constant(vec![1.0, 2.0]);
     assert!(matches!(
         simulate(&plant, &mut Flaky(0), &cfg, &r2, None),
