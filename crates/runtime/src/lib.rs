@@ -210,6 +210,24 @@ pub fn matvec_add(a: &[f64], rows: usize, cols: usize, x: &[f64], alpha: f64, y:
     }
 }
 
+/// `y ← A x` (overwrite) for a row-major `rows × cols` matrix `a`, without panicking or
+/// allocating; rows of `y` without a matching row of `a` are left unchanged.
+#[inline]
+pub fn matvec(a: &[f64], rows: usize, cols: usize, x: &[f64], y: &mut [f64]) {
+    let x = x.get(..cols).unwrap_or(x);
+    for (i, yi) in y.iter_mut().enumerate().take(rows) {
+        let start = i.saturating_mul(cols);
+        let end = start.saturating_add(cols);
+        if let Some(row) = a.get(start..end) {
+            let mut acc = 0.0;
+            for (aij, xj) in row.iter().zip(x.iter()) {
+                acc += aij * xj;
+            }
+            *yi = acc;
+        }
+    }
+}
+
 /// Copies `src` into `dst` element-wise over the common length (never panics).
 #[inline]
 #[cfg_attr(not(feature = "alloc"), allow(dead_code))]
@@ -242,5 +260,8 @@ mod tests {
         assert_eq!(y3, [1.0, 4.0, 0.0]);
         matvec_add(&a, 2, 0, &[], 1.0, &mut y3);
         matvec_add(&a, usize::MAX, usize::MAX, &[1.0], 1.0, &mut y3);
+        let mut z = [5.0, 5.0, 5.0];
+        matvec(&a, 2, 3, &[1.0, 0.0, -1.0], &mut z);
+        assert_eq!(z, [-2.0, -2.0, 5.0]);
     }
 }

@@ -3,7 +3,7 @@
 use alloc::vec;
 use alloc::vec::Vec;
 
-use crate::{all_finite, copy, matvec_add, Controller, Fault, ParamError, Signal};
+use crate::{all_finite, copy, matvec, matvec_add, Controller, Fault, ParamError, Signal};
 
 /// Design-time matrices of the SD L1 controller, all **row-major** (`m[i * cols + j]`).
 ///
@@ -259,24 +259,22 @@ impl SdL1Controller {
         matvec_add(&m.c_m, q, n_m, &self.x_hat, 1.0, &mut self.y_tilde);
 
         // σ̂[i] = k_sigma ỹ[i]   (3.13)
-        self.sigma_new.iter_mut().for_each(|x| *x = 0.0);
-        matvec_add(&m.k_sigma, n_m, q, &self.y_tilde, 1.0, &mut self.sigma_new);
+        matvec(&m.k_sigma, n_m, q, &self.y_tilde, &mut self.sigma_new);
 
         // u_d[i] = K_g r_d[i] − C_o x_u[i]   (3.8)
-        self.u_new.iter_mut().for_each(|x| *x = 0.0);
-        matvec_add(&m.k_g, q, q, r, 1.0, &mut self.u_new);
+        matvec(&m.k_g, q, q, r, &mut self.u_new);
         matvec_add(&m.c_o, q, v, &self.x_u, -1.0, &mut self.u_new);
 
         // x_u[i+1] = phi_o x_u[i] + g_o σ̂[i]   (3.8)
-        self.x_u_next.iter_mut().for_each(|x| *x = 0.0);
-        matvec_add(&m.phi_o, v, v, &self.x_u, 1.0, &mut self.x_u_next);
+        matvec(&m.phi_o, v, v, &self.x_u, &mut self.x_u_next);
         matvec_add(&m.g_o, v, n_m, &self.sigma_new, 1.0, &mut self.x_u_next);
 
         // w = B_m u_d[i] + σ̂[i];  x̂[i+1] = phi_m x̂[i] + gamma_m w   (3.9)
-        copy(&mut self.w, &self.sigma_new);
-        matvec_add(&m.b_m, n_m, q, &self.u_new, 1.0, &mut self.w);
-        self.x_hat_next.iter_mut().for_each(|x| *x = 0.0);
-        matvec_add(&m.phi_m, n_m, n_m, &self.x_hat, 1.0, &mut self.x_hat_next);
+        matvec(&m.b_m, n_m, q, &self.u_new, &mut self.w);
+        for (wi, si) in self.w.iter_mut().zip(self.sigma_new.iter()) {
+            *wi += si;
+        }
+        matvec(&m.phi_m, n_m, n_m, &self.x_hat, &mut self.x_hat_next);
         matvec_add(&m.gamma_m, n_m, n_m, &self.w, 1.0, &mut self.x_hat_next);
 
         if !(all_finite(&self.sigma_new)
