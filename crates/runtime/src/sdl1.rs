@@ -3,7 +3,7 @@
 use alloc::vec;
 use alloc::vec::Vec;
 
-use crate::{all_finite, copy, matvec_add, Controller, Fault, ParamError, Signal};
+use crate::{all_finite, copy, matvec, matvec_add, Controller, Fault, ParamError, Signal};
 
 /// Design-time matrices of the SD L1 controller, all **row-major** (`m[i * cols + j]`).
 ///
@@ -119,13 +119,13 @@ impl SdL1Params {
 #[derive(Debug, Clone)]
 pub struct SdL1Controller {
     p: SdL1Params,
-    /// x_u[i] (v), state of the control law (3.8).
+    /// `x_u[i]` (v), state of the control law (3.8).
     x_u: Vec<f64>,
-    /// x̂[i] (n_m), predictor state (3.9).
+    /// `x̂[i]` (n_m), predictor state (3.9).
     x_hat: Vec<f64>,
-    /// σ̂[i−1] (n_m), last adaptive estimate (3.13).
+    /// `σ̂[i−1]` (n_m), last adaptive estimate (3.13).
     sigma: Vec<f64>,
-    /// u_d[i−1] (q), last good control (3.8).
+    /// `u_d[i−1]` (q), last good control (3.8).
     u: Vec<f64>,
     // Scratch buffers (candidate next values; committed only when all finite).
     y_tilde: Vec<f64>,
@@ -259,24 +259,22 @@ impl SdL1Controller {
         matvec_add(&m.c_m, q, n_m, &self.x_hat, 1.0, &mut self.y_tilde);
 
         // σ̂[i] = k_sigma ỹ[i]   (3.13)
-        self.sigma_new.iter_mut().for_each(|x| *x = 0.0);
-        matvec_add(&m.k_sigma, n_m, q, &self.y_tilde, 1.0, &mut self.sigma_new);
+        matvec(&m.k_sigma, n_m, q, &self.y_tilde, &mut self.sigma_new);
 
         // u_d[i] = K_g r_d[i] − C_o x_u[i]   (3.8)
-        self.u_new.iter_mut().for_each(|x| *x = 0.0);
-        matvec_add(&m.k_g, q, q, r, 1.0, &mut self.u_new);
+        matvec(&m.k_g, q, q, r, &mut self.u_new);
         matvec_add(&m.c_o, q, v, &self.x_u, -1.0, &mut self.u_new);
 
         // x_u[i+1] = phi_o x_u[i] + g_o σ̂[i]   (3.8)
-        self.x_u_next.iter_mut().for_each(|x| *x = 0.0);
-        matvec_add(&m.phi_o, v, v, &self.x_u, 1.0, &mut self.x_u_next);
+        matvec(&m.phi_o, v, v, &self.x_u, &mut self.x_u_next);
         matvec_add(&m.g_o, v, n_m, &self.sigma_new, 1.0, &mut self.x_u_next);
 
         // w = B_m u_d[i] + σ̂[i];  x̂[i+1] = phi_m x̂[i] + gamma_m w   (3.9)
-        copy(&mut self.w, &self.sigma_new);
-        matvec_add(&m.b_m, n_m, q, &self.u_new, 1.0, &mut self.w);
-        self.x_hat_next.iter_mut().for_each(|x| *x = 0.0);
-        matvec_add(&m.phi_m, n_m, n_m, &self.x_hat, 1.0, &mut self.x_hat_next);
+        matvec(&m.b_m, n_m, q, &self.u_new, &mut self.w);
+        for (wi, si) in self.w.iter_mut().zip(self.sigma_new.iter()) {
+            *wi += si;
+        }
+        matvec(&m.phi_m, n_m, n_m, &self.x_hat, &mut self.x_hat_next);
         matvec_add(&m.gamma_m, n_m, n_m, &self.w, 1.0, &mut self.x_hat_next);
 
         if !(all_finite(&self.sigma_new)
@@ -303,19 +301,19 @@ impl SdL1Controller {
     pub fn params(&self) -> &SdL1Params {
         &self.p
     }
-    /// σ̂[i] of the last successful step (3.13); zero after reset.
+    /// `σ̂[i]` of the last successful step (3.13); zero after reset.
     pub fn sigma_hat(&self) -> &[f64] {
         &self.sigma
     }
-    /// Current predictor state x̂ (= x̂[i+1] after step `i`; x̂[0] after reset) (3.9).
+    /// Current predictor state x̂ (= `x̂[i+1]` after step `i`; `x̂[0]` after reset) (3.9).
     pub fn x_hat(&self) -> &[f64] {
         &self.x_hat
     }
-    /// Current control-law state x_u (= x_u[i+1] after step `i`; 0 after reset) (3.8).
+    /// Current control-law state x_u (= `x_u[i+1]` after step `i`; 0 after reset) (3.8).
     pub fn x_u(&self) -> &[f64] {
         &self.x_u
     }
-    /// Last good control u_d[i] (3.8); zero after reset.
+    /// Last good control `u_d[i]` (3.8); zero after reset.
     pub fn last_u(&self) -> &[f64] {
         &self.u
     }

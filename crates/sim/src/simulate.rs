@@ -29,6 +29,8 @@ pub struct SimConfig {
 impl SimConfig {
     /// Default number of RK4 sub-steps per sample.
     pub const DEFAULT_SUBSTEPS: usize = 20;
+    /// Upper bound on the number of samples of one run (guards the trace allocation).
+    pub const MAX_SAMPLES: usize = 100_000_000;
 
     /// `ts`, `duration`, `x0`; no delay, no noise, [`SimConfig::DEFAULT_SUBSTEPS`] sub-steps.
     pub fn new(ts: f64, duration: f64, x0: Vec<f64>) -> Self {
@@ -61,6 +63,13 @@ impl SimConfig {
         pos("ts", self.ts, true)?;
         pos("duration", self.duration, false)?;
         pos("delay", self.delay, false)?;
+        if self.duration / self.ts > Self::MAX_SAMPLES as f64 {
+            return Err(SimError::Config(format!(
+                "duration/ts = {} exceeds the limit of {} samples",
+                self.duration / self.ts,
+                Self::MAX_SAMPLES
+            )));
+        }
         if self.substeps == 0 {
             return Err(SimError::Config("substeps must be >= 1".into()));
         }
@@ -171,6 +180,11 @@ struct Rk4Work {
     k3: DVector<f64>,
     k4: DVector<f64>,
     xt: DVector<f64>,
+    d: DerivWork,
+}
+
+/// Scratch of [`deriv`]: total input `w = u + f`, uncertainty values `f`, exmex variables.
+struct DerivWork {
     w: DVector<f64>,
     f: Vec<f64>,
     vars: Vec<f64>,
@@ -183,10 +197,9 @@ fn deriv(
     x: &DVector<f64>,
     u: &[f64],
     out: &mut DVector<f64>,
-    w: &mut DVector<f64>,
-    f: &mut [f64],
-    vars: &mut Vec<f64>,
+    d: &mut DerivWork,
 ) -> Result<()> {
+    let DerivWork { w, f, vars } = d;
     for (wi, ui) in w.iter_mut().zip(u) {
         *wi = *ui;
     }
@@ -197,7 +210,7 @@ fn deriv(
         }
     }
     out.gemv(1.0, &plant.a, x, 0.0);
-    out.gemv(1.0, &plant.b, w, 1.0);
+    out.gemv(1.0, &plant.b, &*w, 1.0);
     Ok(())
 }
 
@@ -214,43 +227,16 @@ fn rk4(
     let h = (t1 - t0) / steps as f64;
     for k in 0..steps {
         let t = t0 + k as f64 * h;
-        deriv(plant, t, x, u, &mut s.k1, &mut s.w, &mut s.f, &mut s.vars)?;
+        deriv(plant, t, x, u, &mut s.k1, &mut s.d)?;
         s.xt.copy_from(x);
         s.xt.axpy(0.5 * h, &s.k1, 1.0);
-        deriv(
-            plant,
-            t + 0.5 * h,
-            &s.xt,
-            u,
-            &mut s.k2,
-            &mut s.w,
-            &mut s.f,
-            &mut s.vars,
-        )?;
+        deriv(plant, t + 0.5 * h, &s.xt, u, &mut s.k2, &mut s.d)?;
         s.xt.copy_from(x);
         s.xt.axpy(0.5 * h, &s.k2, 1.0);
-        deriv(
-            plant,
-            t + 0.5 * h,
-            &s.xt,
-            u,
-            &mut s.k3,
-            &mut s.w,
-            &mut s.f,
-            &mut s.vars,
-        )?;
+        deriv(plant, t + 0.5 * h, &s.xt, u, &mut s.k3, &mut s.d)?;
         s.xt.copy_from(x);
         s.xt.axpy(h, &s.k3, 1.0);
-        deriv(
-            plant,
-            t + h,
-            &s.xt,
-            u,
-            &mut s.k4,
-            &mut s.w,
-            &mut s.f,
-            &mut s.vars,
-        )?;
+        deriv(plant, t + h, &s.xt, u, &mut s.k4, &mut s.d)?;
         x.axpy(h / 6.0, &s.k1, 1.0);
         x.axpy(h / 3.0, &s.k2, 1.0);
         x.axpy(h / 3.0, &s.k3, 1.0);
@@ -350,9 +336,11 @@ where
         k3: DVector::zeros(n),
         k4: DVector::zeros(n),
         xt: DVector::zeros(n),
-        w: DVector::zeros(m),
-        f: vec![0.0; m],
-        vars: Vec::with_capacity(n + 1),
+        d: DerivWork {
+            w: DVector::zeros(m),
+            f: vec![0.0; m],
+            vars: Vec::with_capacity(n + 1),
+        },
     };
 
     for i in 0..total {
