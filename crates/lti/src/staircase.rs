@@ -107,7 +107,7 @@ pub fn scale_state(a: &Mat, b: &Mat, c: &Mat) -> (Vec<f64>, Mat, Mat, Mat) {
     const RADIX: f64 = 2.0;
     for _sweep in 0..100 {
         let mut changed = false;
-        for i in 0..n {
+        for (i, si) in s.iter_mut().enumerate() {
             let mut cn: f64 = (0..n)
                 .filter(|&j| j != i)
                 .map(|j| a[(j, i)].abs())
@@ -124,13 +124,13 @@ pub fn scale_state(a: &Mat, b: &Mat, c: &Mat) -> (Vec<f64>, Mat, Mat, Mat) {
             let total = cn + rn;
             let mut f = 1.0;
             let mut guard = 0;
-            while cn < rn / RADIX && guard < 2000 && s[i] * f < 1e150 {
+            while cn < rn / RADIX && guard < 2000 && *si * f < 1e150 {
                 f *= RADIX;
                 cn *= RADIX;
                 rn /= RADIX;
                 guard += 1;
             }
-            while cn >= rn * RADIX && guard < 4000 && s[i] * f > 1e-150 {
+            while cn >= rn * RADIX && guard < 4000 && *si * f > 1e-150 {
                 f /= RADIX;
                 cn /= RADIX;
                 rn *= RADIX;
@@ -140,7 +140,7 @@ pub fn scale_state(a: &Mat, b: &Mat, c: &Mat) -> (Vec<f64>, Mat, Mat, Mat) {
                 continue;
             }
             changed = true;
-            s[i] *= f;
+            *si *= f;
             // row i divided by f, column i multiplied by f (diagonal entry unchanged)
             for j in 0..n {
                 a[(i, j)] /= f;

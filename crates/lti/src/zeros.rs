@@ -204,8 +204,17 @@ pub fn invariant_zeros(sys: &StateSpace) -> Result<Vec<Complex64>> {
         let w1 = w.columns(0, nf).into_owned();
         (&ab * &w1, w1.rows(0, nf).into_owned())
     };
-    let ge = generalized_eigenvalues(&af, &ef)?;
     let inf_tol = 100.0 * nf as f64 * EPS * fro(&ef);
+    if nf == 1 {
+        // 1×1 pencil directly (faer 0.24's real QZ panics on a 1×1 pencil)
+        let (alpha, beta) = (af[(0, 0)], ef[(0, 0)]);
+        return Ok(if beta.abs() > inf_tol && beta.abs() > EPS * alpha.abs() {
+            vec![Complex64::new(alpha / beta, 0.0)]
+        } else {
+            Vec::new()
+        });
+    }
+    let ge = generalized_eigenvalues(&af, &ef)?;
     let mut z: Vec<Complex64> = ge
         .iter()
         .filter(|g| g.beta > inf_tol)
@@ -386,10 +395,10 @@ mod tests {
         let h = [1.0, 2.0, -1.0];
         let mut c = Mat::zeros(3, 4);
         let mut d = Mat::zeros(3, 2);
-        for i in 0..3 {
-            c[(i, 0)] = -2.7 * h[i];
+        for (i, &hi) in h.iter().enumerate() {
+            c[(i, 0)] = -2.7 * hi;
             c[(i, i + 1)] = 1.0;
-            d[(i, 0)] = h[i];
+            d[(i, 0)] = hi;
         }
         let sys = StateSpace::new(a, b, c, d).unwrap();
         assert_zeros(&transmission_zeros(&sys).unwrap(), &re(&[0.7]), 1e-10);
