@@ -140,18 +140,18 @@ def build_systems():
         *modal([-2.0, -4.0, 0.7], [(0.1, 3.0)], rng, 2, 3, True), zoh_ts=[0.05])
 
     # --- near-pathological sampling: poles +-j w, Ts slightly off pi/w (Def. 2.3)
-    w = 2.0
+    w = 4.0
     tpath = math.pi / w
-    add("oscillator_near_pathological", "1/(s^2+4): poles +-2j; Ts = (pi/2)(1-1e-6) and (pi/2)(1+1e-3)",
+    add("oscillator_near_pathological", "1/(s^2+16): poles +-4j; Ts = (pi/4)(1-1e-6) and (pi/4)(1+1e-3)",
         [[0, 1], [-w * w, 0]], [[0], [1]], [[1, 0]], [[0]],
         zoh_ts=[tpath * (1 - 1e-6), tpath * (1 + 1e-3)], lift_ts=tpath * (1 + 1e-3),
         tol={"zoh_zeros": 1e-3},
         path=[(tpath, True), (2 * tpath, True), (tpath * (1 - 1e-6), False), (0.3, False)])
     rng = np.random.default_rng(105)
-    a, b, c, d = modal([-1.0], [(-0.05, 3.0)], rng, 1, 1, False)
-    add("damped_near_pathological", "poles -0.05+-3j, -1; Ts = (pi/3)(1-1e-4)", a, b, c, d,
-        zoh_ts=[math.pi / 3 * (1 - 1e-4)], lift_ts=math.pi / 3 * (1 - 1e-4),
-        tol={"zoh_zeros": 1e-4}, path=[(math.pi / 3 * (1 - 1e-4), False)])
+    a, b, c, d = modal([-1.0], [(-0.05, 5.0)], rng, 1, 1, False)
+    add("damped_near_pathological", "poles -0.05+-5j, -1; Ts = (pi/5)(1-1e-4)", a, b, c, d,
+        zoh_ts=[math.pi / 5 * (1 - 1e-4)], lift_ts=math.pi / 5 * (1 - 1e-4),
+        tol={"zoh_zeros": 1e-4}, path=[(math.pi / 5 * (1 - 1e-4), False)])
 
     # --- dissertation plants
     ap = [[-0.3320, 0.064, 0.0364, -0.9917], [0, 0, 1, 0.0393],

@@ -81,7 +81,11 @@ fn cplx_list(v: &Value) -> Vec<Complex64> {
 }
 
 fn dims(rec: &Value) -> (usize, usize, usize) {
-    (usize_of(&rec["n"]), usize_of(&rec["m"]), usize_of(&rec["p"]))
+    (
+        usize_of(&rec["n"]),
+        usize_of(&rec["m"]),
+        usize_of(&rec["p"]),
+    )
 }
 
 fn is_continuous(rec: &Value) -> bool {
@@ -114,10 +118,21 @@ fn disc_system(v: &Value, n: usize, m: usize, ts: f64) -> StateSpace {
     StateSpace::new_discrete(a, b, c, d, ts).unwrap()
 }
 
+/// Tolerance `key` of a system. The environment variable `L1SD_REF_TOL_SCALE` multiplies every
+/// tolerance (e.g. `L1SD_REF_TOL_SCALE=0` makes every comparison fail and print its error, to
+/// survey the actual discrepancies).
 fn tol(rec: &Value, key: &str) -> f64 {
-    rec["tol"][key]
-        .as_f64()
-        .unwrap_or_else(|| panic!("{}: no tolerance {key}", name(rec)))
+    static SCALE: OnceLock<f64> = OnceLock::new();
+    let scale = *SCALE.get_or_init(|| {
+        std::env::var("L1SD_REF_TOL_SCALE")
+            .ok()
+            .and_then(|v| v.parse().ok())
+            .unwrap_or(1.0)
+    });
+    scale
+        * rec["tol"][key]
+            .as_f64()
+            .unwrap_or_else(|| panic!("{}: no tolerance {key}", name(rec)))
 }
 
 // ------------------------------------------------------------------------------------------------
@@ -172,7 +187,15 @@ fn cmp_mat(f: &mut Failures, sys: &str, what: &str, got: &Mat, want: &Mat, tol: 
 }
 
 /// Scalar comparison, relative (with an absolute floor `abs_floor`).
-fn cmp_scalar(f: &mut Failures, sys: &str, what: &str, got: f64, want: f64, rtol: f64, abs_floor: f64) {
+fn cmp_scalar(
+    f: &mut Failures,
+    sys: &str,
+    what: &str,
+    got: f64,
+    want: f64,
+    rtol: f64,
+    abs_floor: f64,
+) {
     let err = (got - want).abs();
     if !(err <= rtol * want.abs() + abs_floor) {
         f.push(format!(
@@ -209,11 +232,21 @@ fn match_complex(got: &[Complex64], want: &[Complex64]) -> Option<f64> {
 }
 
 fn fmt_c(v: &[Complex64]) -> String {
-    let parts: Vec<String> = v.iter().map(|z| format!("{:.15e}{:+.15e}j", z.re, z.im)).collect();
+    let parts: Vec<String> = v
+        .iter()
+        .map(|z| format!("{:.15e}{:+.15e}j", z.re, z.im))
+        .collect();
     format!("[{}]", parts.join(", "))
 }
 
-fn cmp_complex(f: &mut Failures, sys: &str, what: &str, got: &[Complex64], want: &[Complex64], tol: f64) {
+fn cmp_complex(
+    f: &mut Failures,
+    sys: &str,
+    what: &str,
+    got: &[Complex64],
+    want: &[Complex64],
+    tol: f64,
+) {
     match match_complex(got, want) {
         Some(e) if e <= tol => {}
         Some(e) => f.push(format!(
@@ -231,15 +264,54 @@ fn cmp_complex(f: &mut Failures, sys: &str, what: &str, got: &[Complex64], want:
     }
 }
 
-fn cmp_model(f: &mut Failures, sys: &str, what: &str, got: &StateSpace, want: &Value, ts: f64, t: f64) {
+fn cmp_model(
+    f: &mut Failures,
+    sys: &str,
+    what: &str,
+    got: &StateSpace,
+    want: &Value,
+    ts: f64,
+    t: f64,
+) {
     let (n, m) = (got.order(), got.inputs());
     if got.ts() != Some(ts) {
-        f.push(format!("{sys}: {what}: sample time {:?}, expected {ts}", got.ts()));
+        f.push(format!(
+            "{sys}: {what}: sample time {:?}, expected {ts}",
+            got.ts()
+        ));
     }
-    cmp_mat(f, sys, &format!("{what} A"), got.a(), &mat(&want["a"], n, n), t);
-    cmp_mat(f, sys, &format!("{what} B"), got.b(), &mat(&want["b"], n, m), t);
-    cmp_mat(f, sys, &format!("{what} C"), got.c(), &mat_auto(&want["c"], n), t);
-    cmp_mat(f, sys, &format!("{what} D"), got.d(), &mat_auto(&want["d"], m), t);
+    cmp_mat(
+        f,
+        sys,
+        &format!("{what} A"),
+        got.a(),
+        &mat(&want["a"], n, n),
+        t,
+    );
+    cmp_mat(
+        f,
+        sys,
+        &format!("{what} B"),
+        got.b(),
+        &mat(&want["b"], n, m),
+        t,
+    );
+    cmp_mat(
+        f,
+        sys,
+        &format!("{what} C"),
+        got.c(),
+        &mat_auto(&want["c"], n),
+        t,
+    );
+    cmp_mat(
+        f,
+        sys,
+        &format!("{what} D"),
+        got.d(),
+        &mat_auto(&want["d"], m),
+        t,
+    );
 }
 
 /// (record, discretization entry, sample time) for every stored discretization.
@@ -267,7 +339,8 @@ fn fixture_covers_required_cases() {
     assert!(orders.contains(&0) && orders.contains(&12));
     for (p, m) in [(1, 1), (2, 2), (3, 3), (2, 3), (3, 2), (1, 3), (3, 1)] {
         assert!(
-            s.iter().any(|r| dims(r).2 == p && dims(r).1 == m && dims(r).0 > 0),
+            s.iter()
+                .any(|r| dims(r).2 == p && dims(r).1 == m && dims(r).0 > 0),
             "no {p}x{m} system"
         );
     }
@@ -306,7 +379,15 @@ fn euler_matches_scipy() {
         let sys = system(rec);
         let what = format!("euler(Ts={ts:e})");
         match discretize::euler(&sys, ts) {
-            Ok(d) => cmp_model(&mut f, name(rec), &what, &d, &e["euler"], ts, tol(rec, "euler")),
+            Ok(d) => cmp_model(
+                &mut f,
+                name(rec),
+                &what,
+                &d,
+                &e["euler"],
+                ts,
+                tol(rec, "euler"),
+            ),
             Err(err) => f.push(format!("{}: {what} failed: {err}", name(rec))),
         }
     }
@@ -320,7 +401,15 @@ fn tustin_matches_scipy_bilinear() {
         let sys = system(rec);
         let what = format!("tustin(Ts={ts:e})");
         match discretize::tustin(&sys, ts) {
-            Ok(d) => cmp_model(&mut f, name(rec), &what, &d, &e["tustin"], ts, tol(rec, "tustin")),
+            Ok(d) => cmp_model(
+                &mut f,
+                name(rec),
+                &what,
+                &d,
+                &e["tustin"],
+                ts,
+                tol(rec, "tustin"),
+            ),
             Err(err) => f.push(format!("{}: {what} failed: {err}", name(rec))),
         }
     }
@@ -363,14 +452,24 @@ fn poles_match_numpy() {
     for rec in systems() {
         let sys = system(rec);
         match sys.poles() {
-            Ok(p) => cmp_complex(&mut f, name(rec), "poles", &p, &cplx_list(&rec["poles"]), tol(rec, "poles")),
+            Ok(p) => cmp_complex(
+                &mut f,
+                name(rec),
+                "poles",
+                &p,
+                &cplx_list(&rec["poles"]),
+                tol(rec, "poles"),
+            ),
             Err(e) => f.push(format!("{}: poles failed: {e}", name(rec))),
         }
         // Stability flag as computed by numpy.
         let st = rec["stable"].as_bool().unwrap();
         match sys.is_stable() {
             Ok(s) if s == st => {}
-            other => f.push(format!("{}: is_stable {other:?}, reference {st}", name(rec))),
+            other => f.push(format!(
+                "{}: is_stable {other:?}, reference {st}",
+                name(rec)
+            )),
         }
     }
     // Poles of the Rust ZOH models against numpy's eigenvalues of scipy's A_d.
@@ -430,7 +529,10 @@ fn discretizations_reject_discrete_models() {
             || discretize::tustin(&sys, 0.1).is_ok()
             || discretize::lift(&sys, 0.1, 2).is_ok()
         {
-            f.push(format!("{}: a discretization accepted a discrete model", name(rec)));
+            f.push(format!(
+                "{}: a discretization accepted a discrete model",
+                name(rec)
+            ));
         }
     }
     f.check("domain");
@@ -637,8 +739,16 @@ fn discretizations_reject_discrete_models() {
 /// Keeps the helpers used only by the waiting tests referenced while those are commented out.
 #[test]
 fn helpers_self_check() {
-    let a = [Complex64::new(1.0, 2.0), Complex64::new(1.0, -2.0), Complex64::new(-3.0, 0.0)];
-    let b = [Complex64::new(-3.0, 0.0), Complex64::new(1.0, -2.0), Complex64::new(1.0, 2.0)];
+    let a = [
+        Complex64::new(1.0, 2.0),
+        Complex64::new(1.0, -2.0),
+        Complex64::new(-3.0, 0.0),
+    ];
+    let b = [
+        Complex64::new(-3.0, 0.0),
+        Complex64::new(1.0, -2.0),
+        Complex64::new(1.0, 2.0),
+    ];
     assert_eq!(match_complex(&a, &b), Some(0.0));
     assert_eq!(match_complex(&a, &b[..2]), None);
     let mut f = Failures::default();
