@@ -146,15 +146,14 @@ fn dispatch(cli: Cli) -> Result<ExitCode, CliError> {
         Command::Scenario { action } => {
             match action {
                 ScenarioAction::List => {
-                    for (name, text) in scenario::BUILTIN {
-                        let first = toml::from_str::<toml::Table>(text)
-                            .ok()
-                            .and_then(|t| {
-                                t.get("description")
-                                    .and_then(|d| d.as_str())
-                                    .map(|d| d.lines().next().unwrap_or("").to_string())
-                            })
-                            .unwrap_or_default();
+                    for (name, _) in scenario::BUILTIN {
+                        let (_, sc) = scenario::load(Some(name))?;
+                        let first = sc
+                            .description
+                            .as_deref()
+                            .and_then(|d| d.lines().next())
+                            .unwrap_or("")
+                            .to_string();
                         println!("{name:20} {first}");
                     }
                 }

@@ -543,198 +543,198 @@ fn discretizations_reject_discrete_models() {
 // is its own #[test]; uncomment a group when its module lands on main.
 // ------------------------------------------------------------------------------------------------
 
-// ENABLE WHEN zeros LANDS
-// #[test]
-// fn transmission_zeros_match_ab08nd() {
-//     use l1sd_lti::zeros::transmission_zeros;
-//     let mut f = Failures::default();
-//     for rec in systems() {
-//         let sys = system(rec);
-//         match transmission_zeros(&sys) {
-//             Ok(z) => cmp_complex(&mut f, name(rec), "zeros", &z, &cplx_list(&rec["zeros"]), tol(rec, "zeros")),
-//             Err(e) => f.push(format!("{}: transmission_zeros failed: {e}", name(rec))),
-//         }
-//     }
-//     // Zeros of the (reference) ZOH models, including the near-pathological ones.
-//     for (rec, e, ts) in discretizations() {
-//         let (n, m, _) = dims(rec);
-//         let d = disc_system(&e["zoh"], n, m, ts);
-//         match transmission_zeros(&d) {
-//             Ok(z) => cmp_complex(
-//                 &mut f,
-//                 name(rec),
-//                 &format!("ZOH(Ts={ts:e}) zeros"),
-//                 &z,
-//                 &cplx_list(&e["zoh"]["zeros"]),
-//                 tol(rec, "zoh_zeros"),
-//             ),
-//             Err(err) => f.push(format!("{}: ZOH(Ts={ts:e}) zeros failed: {err}", name(rec))),
-//         }
-//     }
-//     f.check("transmission-zero");
-// }
+// (enabled) was waiting for zeros LANDS
+#[test]
+fn transmission_zeros_match_ab08nd() {
+    use l1sd_lti::zeros::transmission_zeros;
+    let mut f = Failures::default();
+    for rec in systems() {
+        let sys = system(rec);
+        match transmission_zeros(&sys) {
+            Ok(z) => cmp_complex(&mut f, name(rec), "zeros", &z, &cplx_list(&rec["zeros"]), tol(rec, "zeros")),
+            Err(e) => f.push(format!("{}: transmission_zeros failed: {e}", name(rec))),
+        }
+    }
+    // Zeros of the (reference) ZOH models, including the near-pathological ones.
+    for (rec, e, ts) in discretizations() {
+        let (n, m, _) = dims(rec);
+        let d = disc_system(&e["zoh"], n, m, ts);
+        match transmission_zeros(&d) {
+            Ok(z) => cmp_complex(
+                &mut f,
+                name(rec),
+                &format!("ZOH(Ts={ts:e}) zeros"),
+                &z,
+                &cplx_list(&e["zoh"]["zeros"]),
+                tol(rec, "zoh_zeros"),
+            ),
+            Err(err) => f.push(format!("{}: ZOH(Ts={ts:e}) zeros failed: {err}", name(rec))),
+        }
+    }
+    f.check("transmission-zero");
+}
 
-// ENABLE WHEN norms::h2 LANDS
-// #[test]
-// fn h2_norm_matches_control_norm() {
-//     use l1sd_lti::norms::h2::h2_norm;
-//     let mut f = Failures::default();
-//     for rec in systems() {
-//         let sys = system(rec);
-//         let (n, m, p) = dims(rec);
-//         let d_nonzero = mat(&rec["d"], p, m).iter().any(|v| *v != 0.0);
-//         if is_continuous(rec) && d_nonzero {
-//             // Contract: continuous-time H2 needs D = 0, otherwise LtiError::Invalid.
-//             if let Ok(v) = h2_norm(&sys) {
-//                 f.push(format!("{}: h2_norm accepted continuous D != 0 (gave {v})", name(rec)));
-//             }
-//             continue;
-//         }
-//         let Some(want) = rec["h2"].as_f64() else { continue };
-//         let _ = n;
-//         match h2_norm(&sys) {
-//             Ok(v) => cmp_scalar(&mut f, name(rec), "H2 norm", v, want, tol(rec, "h2"), 1e-14),
-//             Err(e) => f.push(format!("{}: h2_norm failed: {e} (reference {want:.17e})", name(rec))),
-//         }
-//     }
-//     f.check("H2");
-// }
+// (enabled) was waiting for norms::h2 LANDS
+#[test]
+fn h2_norm_matches_control_norm() {
+    use l1sd_lti::norms::h2::h2_norm;
+    let mut f = Failures::default();
+    for rec in systems() {
+        let sys = system(rec);
+        let (n, m, p) = dims(rec);
+        let d_nonzero = mat(&rec["d"], p, m).iter().any(|v| *v != 0.0);
+        if is_continuous(rec) && d_nonzero {
+            // Contract: continuous-time H2 needs D = 0, otherwise LtiError::Invalid.
+            if let Ok(v) = h2_norm(&sys) {
+                f.push(format!("{}: h2_norm accepted continuous D != 0 (gave {v})", name(rec)));
+            }
+            continue;
+        }
+        let Some(want) = rec["h2"].as_f64() else { continue };
+        let _ = n;
+        match h2_norm(&sys) {
+            Ok(v) => cmp_scalar(&mut f, name(rec), "H2 norm", v, want, tol(rec, "h2"), 1e-14),
+            Err(e) => f.push(format!("{}: h2_norm failed: {e} (reference {want:.17e})", name(rec))),
+        }
+    }
+    f.check("H2");
+}
 
-// ENABLE WHEN norms::hinf LANDS
-// #[test]
-// fn hinf_norm_matches_ab13dd() {
-//     use l1sd_lti::norms::hinf::hinf_norm;
-//     let mut f = Failures::default();
-//     for rec in systems() {
-//         let Some(want) = rec["hinf"]["value"].as_f64() else { continue };
-//         let sys = system(rec);
-//         let t = tol(rec, "hinf");
-//         match hinf_norm(&sys) {
-//             Ok((v, w)) => {
-//                 cmp_scalar(&mut f, name(rec), "Hinf norm", v, want, t, 1e-14);
-//                 // The returned peak frequency (rad/s) must attain the norm.
-//                 if w.is_finite() && sys.order() > 0 {
-//                     let x = match sys.ts() {
-//                         None => Complex64::new(0.0, w),
-//                         Some(ts) => Complex64::from_polar(1.0, w * ts),
-//                     };
-//                     match sys.eval(x) {
-//                         Ok(g) => {
-//                             let s = g.singular_values().max();
-//                             if !(s >= want * (1.0 - 1e-6) - 1e-14) {
-//                                 f.push(format!(
-//                                     "{}: Hinf peak frequency {w:.17e} rad/s gives gain {s:.17e}, norm {want:.17e}",
-//                                     name(rec)
-//                                 ));
-//                             }
-//                         }
-//                         Err(e) => f.push(format!("{}: eval at Hinf peak {w} failed: {e}", name(rec))),
-//                     }
-//                 }
-//             }
-//             Err(e) => f.push(format!("{}: hinf_norm failed: {e} (reference {want:.17e})", name(rec))),
-//         }
-//     }
-//     f.check("Hinf");
-// }
+// (enabled) was waiting for norms::hinf LANDS
+#[test]
+fn hinf_norm_matches_ab13dd() {
+    use l1sd_lti::norms::hinf::hinf_norm;
+    let mut f = Failures::default();
+    for rec in systems() {
+        let Some(want) = rec["hinf"]["value"].as_f64() else { continue };
+        let sys = system(rec);
+        let t = tol(rec, "hinf");
+        match hinf_norm(&sys) {
+            Ok((v, w)) => {
+                cmp_scalar(&mut f, name(rec), "Hinf norm", v, want, t, 1e-14);
+                // The returned peak frequency (rad/s) must attain the norm.
+                if w.is_finite() && sys.order() > 0 {
+                    let x = match sys.ts() {
+                        None => Complex64::new(0.0, w),
+                        Some(ts) => Complex64::from_polar(1.0, w * ts),
+                    };
+                    match sys.eval(x) {
+                        Ok(g) => {
+                            let s = g.singular_values().max();
+                            if !(s >= want * (1.0 - 1e-6) - 1e-14) {
+                                f.push(format!(
+                                    "{}: Hinf peak frequency {w:.17e} rad/s gives gain {s:.17e}, norm {want:.17e}",
+                                    name(rec)
+                                ));
+                            }
+                        }
+                        Err(e) => f.push(format!("{}: eval at Hinf peak {w} failed: {e}", name(rec))),
+                    }
+                }
+            }
+            Err(e) => f.push(format!("{}: hinf_norm failed: {e} (reference {want:.17e})", name(rec))),
+        }
+    }
+    f.check("Hinf");
+}
 
-// ENABLE WHEN balance LANDS
-// #[test]
-// fn hankel_singular_values_match_hsvd() {
-//     use l1sd_lti::balance::hankel_singular_values;
-//     let mut f = Failures::default();
-//     for rec in systems() {
-//         let Some(want) = rec["hsv"].as_array() else { continue };
-//         let want: Vec<f64> = want.iter().map(|v| v.as_f64().unwrap()).collect();
-//         let sys = system(rec);
-//         let t = tol(rec, "hsv");
-//         match hankel_singular_values(&sys) {
-//             Ok(got) => {
-//                 let scale = want.first().copied().unwrap_or(0.0);
-//                 let ok = got.len() == want.len()
-//                     && got.iter().zip(&want).all(|(g, w)| (g - w).abs() <= t * scale + 1e-300);
-//                 if !ok {
-//                     f.push(format!("{}: HSV (tol {t:.1e} x {scale:.3e})\n  got  {got:?}\n  want {want:?}", name(rec)));
-//                 }
-//             }
-//             Err(e) => f.push(format!("{}: hankel_singular_values failed: {e}", name(rec))),
-//         }
-//     }
-//     f.check("Hankel singular value");
-// }
+// (enabled) was waiting for balance LANDS
+#[test]
+fn hankel_singular_values_match_hsvd() {
+    use l1sd_lti::balance::hankel_singular_values;
+    let mut f = Failures::default();
+    for rec in systems() {
+        let Some(want) = rec["hsv"].as_array() else { continue };
+        let want: Vec<f64> = want.iter().map(|v| v.as_f64().unwrap()).collect();
+        let sys = system(rec);
+        let t = tol(rec, "hsv");
+        match hankel_singular_values(&sys) {
+            Ok(got) => {
+                let scale = want.first().copied().unwrap_or(0.0);
+                let ok = got.len() == want.len()
+                    && got.iter().zip(&want).all(|(g, w)| (g - w).abs() <= t * scale + 1e-300);
+                if !ok {
+                    f.push(format!("{}: HSV (tol {t:.1e} x {scale:.3e})\n  got  {got:?}\n  want {want:?}", name(rec)));
+                }
+            }
+            Err(e) => f.push(format!("{}: hankel_singular_values failed: {e}", name(rec))),
+        }
+    }
+    f.check("Hankel singular value");
+}
 
-// ENABLE WHEN norms::l1 LANDS
-// #[test]
-// fn l1_norm_matches_impulse_integration() {
-//     use l1sd_lti::norms::l1::{l1_norm, l1_norm_rows};
-//     let mut f = Failures::default();
-//     let mut cases = 0;
-//     for rec in systems() {
-//         let Some(l1) = rec.get("l1").filter(|v| !v.is_null()) else { continue };
-//         let sys = system(rec);
-//         let want = l1["value"].as_f64().unwrap();
-//         let acc = l1["abs_error_estimate"].as_f64().unwrap();
-//         let t = if is_continuous(rec) { tol(rec, "l1") } else { tol(rec, "l1_discrete") };
-//         match l1_norm(&sys) {
-//             Ok(v) => cmp_scalar(&mut f, name(rec), "L1 norm", v, want, t, acc + 1e-14),
-//             Err(e) => f.push(format!("{}: l1_norm failed: {e} (reference {want:.17e})", name(rec))),
-//         }
-//         let rows: Vec<f64> = l1["rows"].as_array().unwrap().iter().map(|v| v.as_f64().unwrap()).collect();
-//         match l1_norm_rows(&sys) {
-//             Ok(r) if r.len() == rows.len() => {
-//                 for (i, (g, w)) in r.iter().zip(&rows).enumerate() {
-//                     cmp_scalar(&mut f, name(rec), &format!("L1 row {i}"), *g, *w, t, acc + 1e-14);
-//                 }
-//             }
-//             Ok(r) => f.push(format!("{}: l1_norm_rows gave {} rows, reference {}", name(rec), r.len(), rows.len())),
-//             Err(e) => f.push(format!("{}: l1_norm_rows failed: {e}", name(rec))),
-//         }
-//         cases += 1;
-//     }
-//     // Discrete l1 norms of the reference ZOH models (where the reference sum was feasible).
-//     for (rec, e, ts) in discretizations() {
-//         let Some(l1) = e["zoh"].get("l1").filter(|v| !v.is_null()) else { continue };
-//         let (n, m, _) = dims(rec);
-//         let d = disc_system(&e["zoh"], n, m, ts);
-//         let want = l1["value"].as_f64().unwrap();
-//         match l1_norm(&d) {
-//             Ok(v) => cmp_scalar(&mut f, name(rec), &format!("ZOH(Ts={ts:e}) l1 norm"), v, want, tol(rec, "l1_discrete"), 1e-14),
-//             Err(err) => f.push(format!("{}: ZOH(Ts={ts:e}) l1_norm failed: {err}", name(rec))),
-//         }
-//         cases += 1;
-//     }
-//     assert!(cases >= 30, "only {cases} L1 cases");
-//     f.check("L1");
-// }
+// (enabled) was waiting for norms::l1 LANDS
+#[test]
+fn l1_norm_matches_impulse_integration() {
+    use l1sd_lti::norms::l1::{l1_norm, l1_norm_rows};
+    let mut f = Failures::default();
+    let mut cases = 0;
+    for rec in systems() {
+        let Some(l1) = rec.get("l1").filter(|v| !v.is_null()) else { continue };
+        let sys = system(rec);
+        let want = l1["value"].as_f64().unwrap();
+        let acc = l1["abs_error_estimate"].as_f64().unwrap();
+        let t = if is_continuous(rec) { tol(rec, "l1") } else { tol(rec, "l1_discrete") };
+        match l1_norm(&sys) {
+            Ok(v) => cmp_scalar(&mut f, name(rec), "L1 norm", v, want, t, acc + 1e-14),
+            Err(e) => f.push(format!("{}: l1_norm failed: {e} (reference {want:.17e})", name(rec))),
+        }
+        let rows: Vec<f64> = l1["rows"].as_array().unwrap().iter().map(|v| v.as_f64().unwrap()).collect();
+        match l1_norm_rows(&sys) {
+            Ok(r) if r.len() == rows.len() => {
+                for (i, (g, w)) in r.iter().zip(&rows).enumerate() {
+                    cmp_scalar(&mut f, name(rec), &format!("L1 row {i}"), *g, *w, t, acc + 1e-14);
+                }
+            }
+            Ok(r) => f.push(format!("{}: l1_norm_rows gave {} rows, reference {}", name(rec), r.len(), rows.len())),
+            Err(e) => f.push(format!("{}: l1_norm_rows failed: {e}", name(rec))),
+        }
+        cases += 1;
+    }
+    // Discrete l1 norms of the reference ZOH models (where the reference sum was feasible).
+    for (rec, e, ts) in discretizations() {
+        let Some(l1) = e["zoh"].get("l1").filter(|v| !v.is_null()) else { continue };
+        let (n, m, _) = dims(rec);
+        let d = disc_system(&e["zoh"], n, m, ts);
+        let want = l1["value"].as_f64().unwrap();
+        match l1_norm(&d) {
+            Ok(v) => cmp_scalar(&mut f, name(rec), &format!("ZOH(Ts={ts:e}) l1 norm"), v, want, tol(rec, "l1_discrete"), 1e-14),
+            Err(err) => f.push(format!("{}: ZOH(Ts={ts:e}) l1_norm failed: {err}", name(rec))),
+        }
+        cases += 1;
+    }
+    assert!(cases >= 30, "only {cases} L1 cases");
+    f.check("L1");
+}
 
-// ENABLE WHEN norms::l1 LANDS
-// #[test]
-// fn l1_error_bound_covers_reference() {
-//     use l1sd_lti::norms::l1::l1_norm_with_error;
-//     let mut f = Failures::default();
-//     for rec in systems().iter().filter(|r| is_continuous(r)) {
-//         let Some(l1) = rec.get("l1").filter(|v| !v.is_null()) else { continue };
-//         let sys = system(rec);
-//         let want = l1["value"].as_f64().unwrap();
-//         let acc = l1["abs_error_estimate"].as_f64().unwrap();
-//         match l1_norm_with_error(&sys, 1e-8) {
-//             Ok(est) => {
-//                 let err = (est.value - want).abs();
-//                 if !(err <= est.error_bound + acc + 1e-12 * want) {
-//                     f.push(format!(
-//                         "{}: L1 estimate {:.17e} (bound {:.3e}) but reference {want:.17e} (error {err:.3e})",
-//                         name(rec), est.value, est.error_bound
-//                     ));
-//                 }
-//                 if !(est.error_bound <= 1e-8 * want.max(1e-300) * 10.0 + 1e-14) {
-//                     f.push(format!("{}: L1 error bound {:.3e} exceeds 10 x requested rtol 1e-8 x {want:.3e}", name(rec), est.error_bound));
-//                 }
-//             }
-//             Err(e) => f.push(format!("{}: l1_norm_with_error failed: {e}", name(rec))),
-//         }
-//     }
-//     f.check("L1 error bound");
-// }
+// (enabled) was waiting for norms::l1 LANDS
+#[test]
+fn l1_error_bound_covers_reference() {
+    use l1sd_lti::norms::l1::l1_norm_with_error;
+    let mut f = Failures::default();
+    for rec in systems().iter().filter(|r| is_continuous(r)) {
+        let Some(l1) = rec.get("l1").filter(|v| !v.is_null()) else { continue };
+        let sys = system(rec);
+        let want = l1["value"].as_f64().unwrap();
+        let acc = l1["abs_error_estimate"].as_f64().unwrap();
+        match l1_norm_with_error(&sys, 1e-8) {
+            Ok(est) => {
+                let err = (est.value - want).abs();
+                if !(err <= est.error_bound + acc + 1e-12 * want) {
+                    f.push(format!(
+                        "{}: L1 estimate {:.17e} (bound {:.3e}) but reference {want:.17e} (error {err:.3e})",
+                        name(rec), est.value, est.error_bound
+                    ));
+                }
+                if !(est.error_bound <= 1e-8 * want.max(1e-300) * 10.0 + 1e-14) {
+                    f.push(format!("{}: L1 error bound {:.3e} exceeds 10 x requested rtol 1e-8 x {want:.3e}", name(rec), est.error_bound));
+                }
+            }
+            Err(e) => f.push(format!("{}: l1_norm_with_error failed: {e}", name(rec))),
+        }
+    }
+    f.check("L1 error bound");
+}
 
 /// Keeps the helpers used only by the waiting tests referenced while those are commented out.
 #[test]
