@@ -449,6 +449,39 @@ def l1_continuous(a, b, c, d):
     return float(rows.max()), [float(x) for x in rows], float(err.max()), float(tg[-1])
 
 
+def l1_siso_exact(a, b, c, d):
+    """Exact L1 norm of a stable SISO system with distinct real poles, in 50-digit arithmetic:
+    h(t) = sum_k r_k e^{p_k t} (partial fractions), every sign change of h located by mpmath
+    root finding on a logarithmic grid (1e-7 .. 1e3 / min|p|), and int |h| summed between roots
+    from the closed-form antiderivative. Returns None when the poles are not distinct and real.
+    Used as the reference for such systems: the grid method above missed a sign change on
+    the stiff example (poles -0.2 .. -15000) by 1e-5 relative."""
+    import mpmath as mp
+    mp.mp.dps = 50
+    ev = np.linalg.eigvals(a)
+    if b.shape[1] != 1 or c.shape[0] != 1 or np.any(np.abs(ev.imag) > 0):
+        return None
+    evs = sorted(ev.real)
+    if min(abs(x - y) for x, y in zip(evs[:-1], evs[1:])) < 1e-6 * max(abs(ev)) if len(evs) > 1 else False:
+        return None
+    am, bm, cm = mp.matrix(a.tolist()), mp.matrix(b.tolist()), mp.matrix(c.tolist())
+    lam, v = mp.eig(am)
+    vi = mp.inverse(v)
+    r = [(cm * v)[0, k] * (vi * bm)[k, 0] for k in range(len(lam))]
+    h = lambda t: mp.re(sum(r[k] * mp.exp(lam[k] * t) for k in range(len(lam))))
+    big = lambda t: mp.re(sum(r[k] / lam[k] * (mp.exp(lam[k] * t) - 1) for k in range(len(lam))))
+    slow = min(abs(x) for x in evs)
+    grid = [mp.mpf(0)] + [mp.mpf(10) ** (x / 400.0) for x in range(-2800, int(400 * math.log10(1e3 / slow)))]
+    roots = []
+    for t0, t1 in zip(grid[:-1], grid[1:]):
+        if h(t0) * h(t1) < 0:
+            roots.append(mp.findroot(h, (t0, t1), solver="anderson"))
+    pts = [mp.mpf(0)] + roots
+    total = sum(abs(big(y) - big(x)) for x, y in zip(pts[:-1], pts[1:]))
+    total += abs(mp.re(sum(-r[k] / lam[k] for k in range(len(lam)))) - big(pts[-1]))
+    return float(total + abs(d[0, 0]))
+
+
 def l1_discrete(a, b, c, d, max_steps=200000):
     """l1 norm: max_i sum_j (|d_ij| + sum_{k>=1} |c_i A^{k-1} b_j|), summed until the tail bound
     ||C|| ||A^k B|| sum_{q<=k} ||A^q|| falls below 1e-13 * value. None if that takes too long."""
@@ -549,6 +582,12 @@ def reference(sysd):
         if ts is None:
             if n:
                 v, rows, err, hor = l1_continuous(a, b, c, d)
+                ex = l1_siso_exact(a, b, c, d)
+                if ex is not None:
+                    if abs(ex - v) > 1e-9 * ex:
+                        print(f"  {sysd['name']}: grid L1 {v!r} replaced by exact {ex!r}")
+                    err = max(err, abs(ex - v)) if abs(ex - v) <= 1e-9 * ex else 1e-12 * ex
+                    v, rows = ex, [ex]
             else:
                 rows = [float(x) for x in np.abs(d).sum(axis=1)]
                 v, err, hor = max(rows) if rows else 0.0, 0.0, 0.0

@@ -55,7 +55,10 @@
 //!   reported `error_bound` and T the reported `horizon`.
 //!
 //! The tail bound is rigorous (up to the rounding of W); the integration part of `error_bound` is
-//! an a-posteriori estimate (trailing Chebyshev coefficients), not a proof.
+//! an a-posteriori estimate (trailing Chebyshev coefficients), not a proof. Floating-point
+//! rounding of the state propagation is not included: on the stiff reference system of the
+//! fixtures (poles −0.2 … −15000) the actual error against 50-digit arithmetic is 2.2e−11
+//! relative.
 //!
 //! # Discrete-time method
 //!
