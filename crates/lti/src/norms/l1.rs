@@ -92,8 +92,8 @@ const GROW: f64 = 1e-3;
 /// Limits that turn a runaway computation into [`LtiError::NoConvergence`].
 const MAX_INTERVALS: usize = 200_000;
 const MAX_DISCRETE_STEPS: usize = 20_000_000;
-/// Finest step-size level relative to the first step 1/ρ(A).
-const MIN_LEVEL: i32 = -45;
+/// Levels of halving allowed below the step 1/‖A‖₁ (finest step 2^{−8}/‖A‖₁).
+const EXTRA_LEVELS: i32 = 8;
 
 /// An estimate of a norm with its error bound.
 #[derive(Debug, Clone, Copy, PartialEq)]
@@ -392,8 +392,10 @@ struct Marcher<'a> {
     c: &'a Mat,
     h0: f64,
     cheb: Cheb,
-    levels: BTreeMap<i32, Vec<Mat>>,
+    /// Per level: the node exponentials and max_g ‖e^{Ahτ_g}‖∞.
+    levels: BTreeMap<i32, (Vec<Mat>, f64)>,
     c_row_norms: Vec<f64>,
+    min_level: i32,
 }
 
 impl<'a> Marcher<'a> {
@@ -402,9 +404,9 @@ impl<'a> Marcher<'a> {
     }
 
     /// Node exponentials e^{A h τ_g} of a level (lazily computed and cached).
-    fn nodes(&mut self, level: i32) -> Result<&Vec<Mat>> {
+    fn nodes(&mut self, level: i32) -> Result<&(Vec<Mat>, f64)> {
         if !self.levels.contains_key(&level) {
-            let mats = if let Some(finer) = self.levels.get(&(level - 1)) {
+            let mats: Vec<Mat> = if let Some((finer, _)) = self.levels.get(&(level - 1)) {
                 finer.iter().map(|e| e * e).collect()
             } else {
                 let h = self.step(level);
@@ -414,7 +416,8 @@ impl<'a> Marcher<'a> {
                     .map(|&t| crate::expm::expm_t(self.a, h * t))
                     .collect::<Result<Vec<Mat>>>()?
             };
-            self.levels.insert(level, mats);
+            let emax = mats.iter().map(norm_inf).fold(0.0, f64::max);
+            self.levels.insert(level, (mats, emax));
         }
         Ok(&self.levels[&level])
     }
@@ -426,9 +429,11 @@ impl<'a> Marcher<'a> {
         let mut vals = vec![0.0; p * m * n1];
         let mut xmax = vec![0.0f64; m];
         let mut x_end = x.clone();
+        let enorm;
         {
             let c = self.c;
-            let nodes = self.nodes(level)?;
+            let (nodes, en) = self.nodes(level)?;
+            enorm = *en;
             for (g, e) in nodes.iter().enumerate() {
                 let xg = if g == 0 { x.clone() } else { e * x };
                 let y = c * &xg;
@@ -450,7 +455,10 @@ impl<'a> Marcher<'a> {
         let mut integral = vec![0.0; p];
         let mut estimate = vec![0.0; p];
         let mut floor = vec![0.0; p];
-        let xsum: f64 = xmax.iter().sum();
+        // Rounding level of the node values: n·eps·‖c_i‖₁·‖e^{Ahτ}‖∞·‖x_j‖∞ (with the
+        // accuracy of the exponentials); estimates below a multiple of it cannot be improved.
+        let xsum: f64 = xmax.iter().sum::<f64>() * enorm.max(1.0);
+        let noise = 16.0 * (x.nrows() + 4) as f64 * f64::EPSILON;
         for i in 0..p {
             for j in 0..m {
                 let v = &vals[(i * m + j) * n1..(i * m + j + 1) * n1];
@@ -458,7 +466,7 @@ impl<'a> Marcher<'a> {
                 integral[i] += 0.5 * h * abs_integral(&coef, &mut anti, &mut pts);
                 estimate[i] += h * (coef[DEG - 1].abs() + coef[DEG].abs());
             }
-            floor[i] = 64.0 * f64::EPSILON * h * self.c_row_norms[i] * xsum;
+            floor[i] = noise * h * self.c_row_norms[i] * xsum;
         }
         if integral.iter().chain(&estimate).any(|v| !v.is_finite())
             || x_end.iter().any(|v| !v.is_finite())
@@ -488,13 +496,17 @@ fn continuous_rows(sys: &StateSpace, rtol: f64, d_rows: Vec<f64>) -> Result<Rows
     let c_row_norms = (0..c.nrows())
         .map(|i| c.row(i).iter().map(|v| v.abs()).sum())
         .collect();
+    let h0 = 1.0 / rho;
+    let anorm = crate::linalg::norm_1(a).max(rho);
+    let min_level = -((h0 * anorm).log2().ceil() as i32).max(0) - EXTRA_LEVELS;
     let mut marcher = Marcher {
         a,
         c,
-        h0: 1.0 / rho,
+        h0,
         cheb: Cheb::new(),
         levels: BTreeMap::new(),
         c_row_norms,
+        min_level,
     };
     let mut kappa = KAPPA;
     let mut last = None;
@@ -563,7 +575,7 @@ fn march(
             let t_scale = (t + h).max(t_scale_min);
             let tau = kappa * rtol * (imax / p as f64).max(h * value / t_scale);
             let ok = (0..p).all(|i| iv.estimate[i] <= tau + iv.floor[i]);
-            if ok || level <= MIN_LEVEL {
+            if ok || level <= mk.min_level {
                 break (iv, tau);
             }
             level -= 1;
@@ -897,5 +909,44 @@ mod tests {
             let s: f64 = (0..3).map(|j| dc[(i, j)].abs()).sum();
             assert!(rows[i] >= s);
         }
+    }
+
+    #[test]
+    fn f16_lateral_plant() {
+        // Dissertation §3.4.1 (Ap, Bp, Cp, D = 0); slowest pole −0.01417. Reference:
+        // python3 /tmp/l1ref/f16.py (eigen-decomposition impulse response, brentq sign changes on a
+        // 400001-point grid to T = 2822, scipy.integrate.quad epsrel 1e-13 between them).
+        let a = Mat::from_row_slice(
+            4,
+            4,
+            &[
+                -0.3320, 0.064, 0.0364, -0.9917, 0.0, 0.0, 1.0, 0.0393, -30.6490, 0.0, -3.6784,
+                0.6646, 8.5395, 0.0, -0.0254, -0.4764,
+            ],
+        );
+        let b = Mat::from_row_slice(
+            4,
+            2,
+            &[0.0, 0.0, 0.0, 0.0, -0.7331, 0.1315, -0.0319, -0.0620],
+        );
+        let c = Mat::from_row_slice(2, 4, &[1.0, 0.0, 0.0, 0.0, 0.0, 1.0, 0.0, 0.0]);
+        let g = StateSpace::new_strictly_proper(a, b, c).unwrap();
+        let rows = l1_norm_rows(&g).unwrap();
+        let reference = [0.08779543711749505, 16.492805047951187];
+        assert!(rel(rows[0], reference[0]) < 1e-8, "{rows:?}");
+        assert!(rel(rows[1], reference[1]) < 1e-9, "{rows:?}");
+    }
+
+    #[test]
+    fn repeated_pole_and_light_damping() {
+        // 1/(s+1)^6: positive impulse response, L1 = G(0) = 1 (Jordan block of size 6).
+        let g = ccf(&[1.0], &[1.0, 6.0, 15.0, 20.0, 15.0, 6.0, 1.0], 0.0);
+        assert!(rel(l1_norm(&g).unwrap(), 1.0) < 1e-9);
+        // ζ = 0.005: ≈ 127 periods before the response decays by e^{-4}.
+        let z: f64 = 0.005;
+        let g = ccf(&[1.0], &[1.0, 2.0 * z, 1.0], 0.0);
+        let exact = 1.0 / (std::f64::consts::PI * z / (2.0 * (1.0 - z * z).sqrt())).tanh();
+        let e = l1_norm_with_error(&g, 1e-9).unwrap();
+        assert!(rel(e.value, exact) < 1e-8, "{e:?} vs {exact}");
     }
 }
