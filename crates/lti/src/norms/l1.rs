@@ -55,7 +55,13 @@
 //!   reported `error_bound` and T the reported `horizon`.
 //!
 //! The tail bound is rigorous (up to the rounding of W); the integration part of `error_bound` is
-//! an a-posteriori estimate (trailing Chebyshev coefficients), not a proof.
+//! an a-posteriori estimate (trailing Chebyshev coefficients), not a proof. Rounding in the
+//! propagated exponentials is not part of `error_bound`: it is about 1e-15 relative for
+//! well-scaled models and reaches ~1e-12 for stiff, badly scaled realizations (e.g. a companion
+//! form with poles −0.2 and −15000). Tolerances below that level are honoured only formally and
+//! cost many small steps; `rtol` ≥ 1e-10 is the intended range. Estimates below the rounding level
+//! of the node values (`16 (n+4) ε ‖c_i‖₁ ‖e^{Ahτ}‖∞ ‖x_j‖∞` per unit time) are accepted as resolved,
+//! and steps are never halved below 2⁻⁸/‖A‖₁.
 //!
 //! # Discrete-time method
 //!
