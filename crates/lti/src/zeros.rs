@@ -386,7 +386,11 @@ mod tests {
     fn tall_3x2_shared_zero_and_generic_none() {
         // column 1: h·(s - 0.7)/(s + 2) = h·(1 - 2.7/(s+2)), h = (1, 2, -1);
         // column 2: (1/(s+1), 1/(s+2), 1/(s+3)). G(0.7) has rank 1 → single zero at 0.7.
-        // Reference `control.zeros` (slycot ab08nd) on the same matrices: [0.7].
+        // By hand: [x; u] = [1/2.7, 0, 0, 0; 1, 0] is a null vector of P(0.7) (checked below).
+        // Reference: `control.zeros(control.ss(a.T, c.T, b.T, d.T))` (slycot ab08nd, the wide
+        // dual) gives [0.7]; for the tall system itself python-control returns [] (ab08nd
+        // reports nu = 0), which contradicts the null vector, so the tall case is checked by
+        // hand only.
         let a = block_diag(
             &m(1, 1, &[-2.0]),
             &m(3, 3, &[-1.0, 0.0, 0.0, 0.0, -2.0, 0.0, 0.0, 0.0, -3.0]),
@@ -400,6 +404,10 @@ mod tests {
             c[(i, i + 1)] = 1.0;
             d[(i, 0)] = hi;
         }
+        let lam = Mat::identity(4, 4) * 0.7;
+        let pencil = crate::linalg::block2(&(&a - &lam), &b, &c, &d);
+        let sv = crate::linalg::singular_values(&pencil).unwrap();
+        assert!(sv[5] < 1e-12, "P(0.7) loses column rank: {sv:?}");
         let sys = StateSpace::new(a, b, c, d).unwrap();
         assert_zeros(&transmission_zeros(&sys).unwrap(), &re(&[0.7]), 1e-10);
         // the transposed (wide 2x3) system has the same zero
