@@ -30,8 +30,8 @@
 //!    `T(s) = (D̃ − C̃ F B̃) + (−C̃ F) (sI − (λI + F))⁻¹ (F B̃)`,
 //!    and a final minimal realization in s.
 //!
-//! Until the `staircase`/`zeros` modules are merged this module also carries a private
-//! minimal-realization routine ([`minreal_ss`]) and SISO zeros ([`siso_zeros`]).
+//! Minimal realizations use [`crate::staircase::minreal`] with the relative tolerance
+//! [`MINREAL_RTOL`] (see [`TransferMatrix::to_state_space_tol`]).
 
 use crate::linalg::{block2, block_diag, check_finite, check_square, hcat, inverse, vcat, EPS};
 use crate::rational::Rational;
@@ -57,10 +57,6 @@ pub struct TransferMatrix {
     b: Mat,
     c: Mat,
     d: Mat,
-}
-
-fn fro(m: &Mat) -> f64 {
-    m.norm()
 }
 
 impl TransferMatrix {
@@ -408,10 +404,22 @@ impl TransferMatrix {
     fn choose_shift(&self) -> Result<f64> {
         let ne = crate::linalg::norm_2(&self.e)?;
         let na = crate::linalg::norm_2(&self.a)?;
-        let ge = crate::eig::generalized_eigenvalues(&self.a, &self.e)?;
-        let mags: Vec<f64> = ge
+        // finite generalized eigenvalues (1×1 pencils directly: faer's QZ does not take them)
+        let finite: Vec<Complex64> = if self.order() == 1 {
+            let (al, be) = (self.a[(0, 0)], self.e[(0, 0)]);
+            if be.abs() > 1e3 * EPS * al.abs() {
+                vec![Complex64::new(al / be, 0.0)]
+            } else {
+                Vec::new()
+            }
+        } else {
+            crate::eig::generalized_eigenvalues(&self.a, &self.e)?
+                .iter()
+                .filter_map(|g| g.finite(1e3 * EPS))
+                .collect()
+        };
+        let mags: Vec<f64> = finite
             .iter()
-            .filter_map(|g| g.finite(1e3 * EPS))
             .map(|z| z.norm())
             .filter(|&m| m > 0.0 && m.is_finite())
             .collect();
@@ -540,162 +548,18 @@ impl TransferMatrix {
     }
 }
 
-// ---------------------------------------------------------------------------------------------
-// Private minimal realization and SISO zeros (temporary, until `staircase`/`zeros` are merged).
-// ---------------------------------------------------------------------------------------------
-
-/// Diagonal (power-of-two) balancing of (A, B, C): returns D⁻¹AD, D⁻¹B, CD.
-fn balance(a: &Mat, b: &Mat, c: &Mat) -> (Mat, Mat, Mat) {
-    let n = a.nrows();
-    let (mut a, mut b, mut c) = (a.clone(), b.clone(), c.clone());
-    for _ in 0..100 {
-        let mut changed = false;
-        for i in 0..n {
-            let mut cn = c.column(i).iter().map(|x| x.abs()).sum::<f64>();
-            let mut rn = b.row(i).iter().map(|x| x.abs()).sum::<f64>();
-            for j in 0..n {
-                if j != i {
-                    cn += a[(j, i)].abs();
-                    rn += a[(i, j)].abs();
-                }
-            }
-            if cn == 0.0 || rn == 0.0 {
-                continue;
-            }
-            let e = (0.5 * (rn / cn).log2()).round().clamp(-40.0, 40.0);
-            if e == 0.0 {
-                continue;
-            }
-            let f = 2f64.powi(e as i32);
-            if cn * f + rn / f < 0.95 * (cn + rn) {
-                a.column_mut(i).scale_mut(f);
-                c.column_mut(i).scale_mut(f);
-                a.row_mut(i).scale_mut(1.0 / f);
-                b.row_mut(i).scale_mut(1.0 / f);
-                changed = true;
-            }
-        }
-        if !changed {
-            break;
-        }
-    }
-    (a, b, c)
-}
-
-/// Controllable part of (A, B, C) by the orthogonal controllability staircase; `tol` absolute.
-fn controllable_part(a: &Mat, b: &Mat, c: &Mat, tol: f64) -> Result<(Mat, Mat, Mat)> {
-    let n = a.nrows();
-    let (mut a, mut b, mut c) = (a.clone(), b.clone(), c.clone());
-    let mut k0 = 0usize;
-    let mut prev = 0usize; // start column of the block feeding the remaining part
-    let mut first = true;
-    while k0 < n {
-        let rem = n - k0;
-        let blk = if first {
-            b.rows(k0, rem).into_owned()
-        } else {
-            a.view((k0, prev), (rem, k0 - prev)).into_owned()
-        };
-        if blk.ncols() == 0 {
-            break;
-        }
-        let (u, s, _) = crate::linalg::svd_full(&blk)?;
-        let r = s.iter().filter(|&&x| x > tol).count();
-        if r == 0 {
-            break;
-        }
-        // rows k0.. ← Uᵀ rows, columns k0.. ← columns U
-        let ar = u.transpose() * a.rows(k0, rem);
-        a.rows_mut(k0, rem).copy_from(&ar);
-        let ac = a.columns(k0, rem) * &u;
-        a.columns_mut(k0, rem).copy_from(&ac);
-        let br = u.transpose() * b.rows(k0, rem);
-        b.rows_mut(k0, rem).copy_from(&br);
-        let cc = c.columns(k0, rem) * &u;
-        c.columns_mut(k0, rem).copy_from(&cc);
-        prev = k0;
-        k0 += r;
-        first = false;
-    }
-    Ok((
-        a.view((0, 0), (k0, k0)).into_owned(),
-        b.rows(0, k0).into_owned(),
-        c.columns(0, k0).into_owned(),
-    ))
-}
-
-/// Minimal realization (balancing, then controllable and observable parts by orthogonal
-/// staircases). `rtol` relative to max(‖A‖, ‖B‖) resp. max(‖A‖, ‖C‖) after scaling B and C to
-/// the norm of A; default [`MINREAL_RTOL`]. Keeps the domain.
+/// Minimal realization used by this module and by [`crate::rational`]: the orthogonal staircase
+/// [`crate::staircase::minreal`] with relative tolerance `rtol` (default [`MINREAL_RTOL`], looser
+/// than the staircase default because the Möbius-transformed models carry rounding errors of the
+/// shift-and-invert step), followed by diagonal power-of-2 scaling
+/// ([`crate::staircase::scale_state`]) of the result. Keeps the domain.
 pub(crate) fn minreal_ss(sys: &StateSpace, rtol: Option<f64>) -> Result<StateSpace> {
-    let rtol = rtol.unwrap_or(MINREAL_RTOL);
-    let n = sys.order();
-    if n == 0 {
-        return Ok(sys.clone());
+    let m = crate::staircase::minreal(sys, Some(rtol.unwrap_or(MINREAL_RTOL)))?;
+    if m.order() == 0 {
+        return Ok(m);
     }
-    let (a, b, c) = balance(sys.a(), sys.b(), sys.c());
-    let na = fro(&a);
-    let (nb, nc) = (fro(&b), fro(&c));
-    if nb == 0.0 || nc == 0.0 {
-        return StateSpace::static_gain(sys.d().clone(), sys.domain());
-    }
-    let scale_of = |x: f64| if na > 0.0 { na / x } else { 1.0 };
-    let (sb, sc) = (scale_of(nb), scale_of(nc));
-    let (sb, sc, tol) = if na > 0.0 {
-        (sb, sc, rtol * na)
-    } else {
-        (1.0, 1.0, rtol * nb.max(nc))
-    };
-    let (a1, b1, c1) = controllable_part(&a, &(&b * sb), &(&c * sc), tol)?;
-    let (a2t, c2t, b2t) =
-        controllable_part(&a1.transpose(), &c1.transpose(), &b1.transpose(), tol)?;
-    let (a2, b2, c2) = (a2t.transpose(), b2t.transpose() / sb, c2t.transpose() / sc);
-    let (a3, b3, c3) = balance(&a2, &b2, &c2);
-    StateSpace::with_domain(a3, b3, c3, sys.d().clone(), sys.domain())
-}
-
-/// Finite zeros of a MINIMAL SISO system (temporary). D ≠ 0: eigenvalues of A − B C / D.
-/// D = 0: the n − r finite generalized eigenvalues of the Rosenbrock pencil of smallest modulus,
-/// r the relative degree from the Markov parameters.
-pub(crate) fn siso_zeros(sys: &StateSpace) -> Result<Vec<Complex64>> {
-    let n = sys.order();
-    let d = sys.d()[(0, 0)];
-    let (a, b, c) = (sys.a(), sys.b(), sys.c());
-    if n == 0 {
-        return Ok(Vec::new());
-    }
-    if d != 0.0 {
-        return crate::eig::eigenvalues(&(a - b * c / d));
-    }
-    // relative degree
-    let mut v = b.clone();
-    let mut r = n;
-    for k in 0..n {
-        let mk = (c * &v)[(0, 0)].abs();
-        if mk > 1e-9 * fro(c) * fro(&v) {
-            r = k + 1;
-            break;
-        }
-        v = a * v;
-    }
-    let nz = n - r;
-    if nz == 0 {
-        return Ok(Vec::new());
-    }
-    let big_a = block2(a, b, c, &Mat::zeros(1, 1));
-    let big_e = block_diag(&Mat::identity(n, n), &Mat::zeros(1, 1));
-    let ge = crate::eig::generalized_eigenvalues(&big_a, &big_e)?;
-    let mut f: Vec<Complex64> = ge.iter().filter_map(|g| g.finite(0.0)).collect();
-    f.sort_by(|x, y| {
-        x.norm()
-            .partial_cmp(&y.norm())
-            .unwrap_or(std::cmp::Ordering::Equal)
-    });
-    f.truncate(nz);
-    // make the set closed under conjugation
-    let mut z = f;
-    crate::eig::sort_complex(&mut z);
-    Ok(z)
+    let (_, a, b, c) = crate::staircase::scale_state(m.a(), m.b(), m.c());
+    StateSpace::with_domain(a, b, c, m.d().clone(), m.domain())
 }
 
 #[cfg(test)]
@@ -1009,5 +873,37 @@ mod tests {
             assert!((v - want).norm() / want.norm() < 1e-10);
         }
         assert_eq!(prod.order(), 3);
+    }
+
+    #[test]
+    fn first_order_and_cancellation_and_errors() {
+        // 1×1 descriptor (faer QZ is bypassed)
+        let g = tm(&rat(&[2.0], &[1.0, 3.0]));
+        let ss = g.to_state_space().unwrap();
+        assert_eq!(ss.order(), 1);
+        assert!((ss.a()[(0, 0)] + 3.0).abs() < 1e-12);
+        let p = g.poles().unwrap();
+        assert!(p.len() == 1 && (p[0] - c(-3.0, 0.0)).norm() < 1e-12);
+        // G − G = 0 (order 0, zero gain); 2.5·G evaluates as expected
+        let z = g.sub(&g).unwrap().to_state_space().unwrap();
+        assert_eq!(z.order(), 0);
+        assert!(z.d()[(0, 0)].abs() < 1e-14);
+        let v = g.scale(2.5).eval(c(0.0, 1.0)).unwrap()[(0, 0)];
+        assert!((v - c(5.0, 0.0) / c(3.0, 1.0)).norm() < 1e-14);
+        // errors: non-square inverse, singular pencil (inverse of the zero gain), shape mismatch
+        let ns = TransferMatrix::gain(Mat::zeros(1, 2)).unwrap();
+        assert!(matches!(ns.inv(), Err(LtiError::Dimension { .. })));
+        let zi = TransferMatrix::gain(Mat::zeros(1, 1))
+            .unwrap()
+            .inv()
+            .unwrap();
+        assert!(matches!(
+            zi.to_state_space(),
+            Err(LtiError::Singular { .. })
+        ));
+        assert!(matches!(g.add(&ns), Err(LtiError::Dimension { .. })));
+        assert!(matches!(ns.mul(&ns), Err(LtiError::Dimension { .. })));
+        assert!(Rational::new(vec![1.0], vec![0.0, 0.0]).is_err());
+        assert!(Rational::new(vec![f64::NAN], vec![1.0]).is_err());
     }
 }

@@ -192,7 +192,7 @@ impl Rational {
             m
         };
         let poles = m.poles()?;
-        let zeros = crate::algebra::siso_zeros(&m)?;
+        let zeros = siso_zeros(&m)?;
         let s0 = pick_point(&poles, &zeros);
         let g = m.eval(s0)?[(0, 0)];
         let mut ratio = g;
@@ -206,6 +206,54 @@ impl Rational {
         let num: Poly = poly_from_roots(&zeros).iter().map(|c| c * k).collect();
         Rational::new(num, poly_from_roots(&poles))
     }
+}
+
+/// Finite zeros of a MINIMAL SISO model (A, b, c, d) from its zero dynamics, using only
+/// standard eigenvalues (real Schur):
+/// * d ≠ 0: eig(A − b c / d);
+/// * d = 0, relative degree r (first k with |c Aᵏ⁻¹ b| > 1e-9 ‖c Aᵏ⁻¹‖ ‖b‖): the output-zeroing
+///   feedback gives P A with P = I − b c Aʳ⁻¹ / (c Aʳ⁻¹ b); ker [c; cA; …; cAʳ⁻¹] is P A-invariant and
+///   the zeros are eig(Vᵀ P A V) for an orthonormal basis V of that kernel.
+fn siso_zeros(sys: &StateSpace) -> Result<Vec<Complex64>> {
+    let n = sys.order();
+    let (a, b, c) = (sys.a(), sys.b(), sys.c());
+    let d = sys.d()[(0, 0)];
+    if n == 0 {
+        return Ok(Vec::new());
+    }
+    if d != 0.0 {
+        return crate::eig::eigenvalues(&(a - b * c / d));
+    }
+    let mut rows: Vec<Mat> = Vec::new();
+    let mut ck = c.clone();
+    let mut r = None;
+    for k in 0..n {
+        let mk = (&ck * b)[(0, 0)];
+        let nrm = ck.norm();
+        rows.push(&ck / nrm.max(f64::MIN_POSITIVE));
+        if mk.abs() > 1e-9 * nrm * b.norm() {
+            r = Some((k + 1, ck.clone(), mk));
+            break;
+        }
+        ck = &ck * a;
+    }
+    let Some((r, car, mk)) = r else {
+        return Err(LtiError::Invalid(
+            "Rational::from_state_space: zero SISO entry of positive order (not minimal)".into(),
+        ));
+    };
+    if r == n {
+        return Ok(Vec::new());
+    }
+    let p = Mat::identity(n, n) - b * &car / mk;
+    let pa = p * a;
+    let mut o = Mat::zeros(r, n);
+    for (i, row) in rows.iter().enumerate() {
+        o.row_mut(i).copy_from(&row.row(0));
+    }
+    let v = crate::linalg::null_space(&o, Some(0.0))?;
+    let v = v.columns(v.ncols() - (n - r), n - r).into_owned();
+    crate::eig::eigenvalues(&(v.transpose() * pa * &v))
 }
 
 /// A complex evaluation point far (relatively) from all the given poles and zeros.
