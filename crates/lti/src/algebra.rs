@@ -404,58 +404,62 @@ impl TransferMatrix {
     fn choose_shift(&self) -> Result<f64> {
         let ne = crate::linalg::norm_2(&self.e)?;
         let na = crate::linalg::norm_2(&self.a)?;
-        // finite generalized eigenvalues (1×1 pencils directly: faer's QZ does not take them)
-        let finite: Vec<Complex64> = if self.order() == 1 {
-            let (al, be) = (self.a[(0, 0)], self.e[(0, 0)]);
-            if be.abs() > 1e3 * EPS * al.abs() {
-                vec![Complex64::new(al / be, 0.0)]
-            } else {
-                Vec::new()
-            }
-        } else {
-            crate::eig::generalized_eigenvalues(&self.a, &self.e)?
-                .iter()
-                .filter_map(|g| g.finite(1e3 * EPS))
-                .collect()
+        let score = |lam: f64| -> Result<f64> {
+            let sv = crate::linalg::singular_values(&(&self.e * lam - &self.a))?;
+            Ok(sv.last().copied().unwrap_or(0.0) / (lam.abs() * ne + na))
         };
-        let mags: Vec<f64> = finite
-            .iter()
-            .map(|z| z.norm())
-            .filter(|&m| m > 0.0 && m.is_finite())
-            .collect();
-        let mut rhos = vec![1.0];
-        if ne > 0.0 && na > 0.0 {
-            rhos.push(na / ne);
-        }
-        if !mags.is_empty() {
-            let lo = mags.iter().copied().fold(f64::INFINITY, f64::min);
-            let hi = mags.iter().copied().fold(0.0, f64::max);
-            let k = 12;
-            for i in 0..=k {
-                let t = i as f64 / k as f64;
-                // slightly off the eigenvalue magnitudes themselves
-                rhos.push((lo.ln() * (1.0 - t) + hi.ln() * t).exp() * 1.137);
-            }
-        }
-        let mut best = (f64::NEG_INFINITY, 1.0);
-        for &r in &rhos {
-            for lam in [r, -r] {
-                let m = &self.e * lam - &self.a;
-                let sv = crate::linalg::singular_values(&m)?;
-                let smin = sv.last().copied().unwrap_or(0.0);
-                let score = smin / (lam.abs() * ne + na);
-                if score > best.0 {
-                    best = (score, lam);
+        let pick = |rhos: &[f64], best: (f64, f64)| -> Result<(f64, f64)> {
+            let mut best = best;
+            for &r in rhos {
+                for lam in [r, -r] {
+                    let sc = score(lam)?;
+                    if sc > best.0 {
+                        best = (sc, lam);
+                    }
                 }
             }
-        }
-        if best.0.is_nan() || best.0 <= 1e2 * EPS * (self.order() as f64) {
+            Ok(best)
+        };
+        let logspace = |lo: f64, hi: f64, k: usize| -> Vec<f64> {
+            (0..=k)
+                .map(|i| {
+                    let t = i as f64 / k as f64;
+                    (lo.ln() * (1.0 - t) + hi.ln() * t).exp()
+                })
+                .collect()
+        };
+        // Stage 1: coarse candidates around the pencil's natural scale ‖A‖/‖E‖.
+        let nat = if ne > 0.0 && na > 0.0 { na / ne } else { 1.0 };
+        let mut rhos = logspace(nat * 1e-4, nat, 8);
+        rhos.push(1.0);
+        let best0 = pick(&rhos, (f64::NEG_INFINITY, 1.0))?;
+        if best0.0.is_nan() || best0.0 <= 1e2 * EPS * (self.order() as f64) {
             return Err(LtiError::Singular {
                 what: "TransferMatrix: the pencil sE − A is singular (not a regular descriptor system)"
                     .into(),
             });
         }
-        Ok(best.1)
+        // Stage 2: finite eigenvalues λᵢ = μ − 1/νᵢ from the standard eigenvalues νᵢ of
+        // (μE − A)⁻¹E (νᵢ = 0 for infinite ones; no QZ needed), then candidates log-spread over
+        // their magnitudes, slightly off the magnitudes themselves.
+        let mu = best0.1;
+        let k0 = inverse("TransferMatrix: shifted pencil", &(&self.e * mu - &self.a))?;
+        let kn = &k0 * &self.e;
+        let nu = crate::eig::eigenvalues(&kn)?;
+        let nscale = crate::linalg::norm_2(&kn)?;
+        let mags: Vec<f64> = nu
+            .iter()
+            .filter(|v| v.norm() > 1e-8 * nscale)
+            .map(|v| (Complex64::new(mu, 0.0) - v.inv()).norm())
+            .filter(|m| *m > 0.0 && m.is_finite())
+            .collect();
+        if mags.is_empty() {
+            return Ok(mu);
+        }
+        let lo = mags.iter().copied().fold(f64::INFINITY, f64::min);
+        let hi = mags.iter().copied().fold(0.0, f64::max);
+        let rhos: Vec<f64> = logspace(lo, hi, 12).iter().map(|r| r * 1.137).collect();
+        Ok(pick(&rhos, best0)?.1)
     }
 
     /// Minimal proper w-system of T(λ + 1/w) (steps 1–3); returns (λ, system).
@@ -785,6 +789,8 @@ mod tests {
             assert!(rel(&o.eval(s).unwrap(), &direct) < 1e-9);
         }
         assert!(ss.is_stable().unwrap());
+        assert!(crate::staircase::is_controllable(&ss).unwrap());
+        assert!(crate::staircase::is_observable(&ss).unwrap());
         // order: C (2) + zeros of M (transmission zeros) + A_m modes of the resolvent (4)
         assert!(ss.order() <= 2 + 4 + 4, "{}", ss.order());
     }
@@ -838,7 +844,13 @@ mod tests {
                 let want: Vec<f64> = want.iter().map(|x| x / lead).collect();
                 let sc = want.iter().fold(0.0f64, |m, x| m.max(x.abs()));
                 for (g, w) in got.iter().zip(&want) {
-                    assert!((g - w).abs() <= 1e-9 * sc, "{got:?} vs {want:?}");
+                    // each coefficient to 1e-9 relative (exact zeros: 1e-12 of the largest)
+                    let t = if *w != 0.0 {
+                        1e-9 * w.abs()
+                    } else {
+                        1e-12 * sc
+                    };
+                    assert!((g - w).abs() <= t, "{got:?} vs {want:?}");
                 }
             };
             cmp(&back.den, &d);
@@ -905,5 +917,28 @@ mod tests {
         assert!(matches!(ns.mul(&ns), Err(LtiError::Dimension { .. })));
         assert!(Rational::new(vec![1.0], vec![0.0, 0.0]).is_err());
         assert!(Rational::new(vec![f64::NAN], vec![1.0]).is_err());
+    }
+
+    #[test]
+    fn filter_times_m_inverse_as_rational() {
+        // C M⁻¹ = 15000 (s² + 134.5 s + 1193) / ((s + 15000)(−1.339e−3 s − 133.9))
+        let t = tm(&rat(&[15000.0], &[1.0, 15000.0]))
+            .mul(&tm(&m_siso()).inv().unwrap())
+            .unwrap();
+        let r = &t.to_rational_matrix().unwrap()[0][0];
+        let k = 15000.0 / -1.339e-3;
+        let want_num = [k, k * 134.5, k * 1193.0];
+        let want_den = [1.0, 15000.0 + 133.9 / 1.339e-3, 15000.0 * 133.9 / 1.339e-3];
+        assert_eq!(r.num.len(), 3);
+        assert_eq!(r.den.len(), 3);
+        for (g, w) in r.num.iter().zip(&want_num) {
+            assert!(
+                (g - w).abs() <= 1e-8 * want_num[0].abs().max(want_num[2].abs()),
+                "{r:?}"
+            );
+        }
+        for (g, w) in r.den.iter().zip(&want_den) {
+            assert!((g - w).abs() <= 1e-9 * w.abs(), "{r:?}");
+        }
     }
 }
