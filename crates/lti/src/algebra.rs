@@ -30,8 +30,8 @@
 //!    `T(s) = (D̃ − C̃ F B̃) + (−C̃ F) (sI − (λI + F))⁻¹ (F B̃)`,
 //!    and a final minimal realization in s.
 //!
-//! Until the `staircase`/`zeros` modules are merged this module also carries a private
-//! minimal-realization routine ([`minreal_ss`]) and SISO zeros ([`siso_zeros`]).
+//! Minimal realizations use [`crate::staircase::minreal`] with the relative tolerance
+//! [`MINREAL_RTOL`] (see [`TransferMatrix::to_state_space_tol`]).
 
 use crate::linalg::{block2, block_diag, check_finite, check_square, hcat, inverse, vcat, EPS};
 use crate::rational::Rational;
@@ -57,10 +57,6 @@ pub struct TransferMatrix {
     b: Mat,
     c: Mat,
     d: Mat,
-}
-
-fn fro(m: &Mat) -> f64 {
-    m.norm()
 }
 
 impl TransferMatrix {
@@ -408,46 +404,62 @@ impl TransferMatrix {
     fn choose_shift(&self) -> Result<f64> {
         let ne = crate::linalg::norm_2(&self.e)?;
         let na = crate::linalg::norm_2(&self.a)?;
-        let ge = crate::eig::generalized_eigenvalues(&self.a, &self.e)?;
-        let mags: Vec<f64> = ge
-            .iter()
-            .filter_map(|g| g.finite(1e3 * EPS))
-            .map(|z| z.norm())
-            .filter(|&m| m > 0.0 && m.is_finite())
-            .collect();
-        let mut rhos = vec![1.0];
-        if ne > 0.0 && na > 0.0 {
-            rhos.push(na / ne);
-        }
-        if !mags.is_empty() {
-            let lo = mags.iter().copied().fold(f64::INFINITY, f64::min);
-            let hi = mags.iter().copied().fold(0.0, f64::max);
-            let k = 12;
-            for i in 0..=k {
-                let t = i as f64 / k as f64;
-                // slightly off the eigenvalue magnitudes themselves
-                rhos.push((lo.ln() * (1.0 - t) + hi.ln() * t).exp() * 1.137);
-            }
-        }
-        let mut best = (f64::NEG_INFINITY, 1.0);
-        for &r in &rhos {
-            for lam in [r, -r] {
-                let m = &self.e * lam - &self.a;
-                let sv = crate::linalg::singular_values(&m)?;
-                let smin = sv.last().copied().unwrap_or(0.0);
-                let score = smin / (lam.abs() * ne + na);
-                if score > best.0 {
-                    best = (score, lam);
+        let score = |lam: f64| -> Result<f64> {
+            let sv = crate::linalg::singular_values(&(&self.e * lam - &self.a))?;
+            Ok(sv.last().copied().unwrap_or(0.0) / (lam.abs() * ne + na))
+        };
+        let pick = |rhos: &[f64], best: (f64, f64)| -> Result<(f64, f64)> {
+            let mut best = best;
+            for &r in rhos {
+                for lam in [r, -r] {
+                    let sc = score(lam)?;
+                    if sc > best.0 {
+                        best = (sc, lam);
+                    }
                 }
             }
-        }
-        if best.0.is_nan() || best.0 <= 1e2 * EPS * (self.order() as f64) {
+            Ok(best)
+        };
+        let logspace = |lo: f64, hi: f64, k: usize| -> Vec<f64> {
+            (0..=k)
+                .map(|i| {
+                    let t = i as f64 / k as f64;
+                    (lo.ln() * (1.0 - t) + hi.ln() * t).exp()
+                })
+                .collect()
+        };
+        // Stage 1: coarse candidates around the pencil's natural scale ‖A‖/‖E‖.
+        let nat = if ne > 0.0 && na > 0.0 { na / ne } else { 1.0 };
+        let mut rhos = logspace(nat * 1e-4, nat, 8);
+        rhos.push(1.0);
+        let best0 = pick(&rhos, (f64::NEG_INFINITY, 1.0))?;
+        if best0.0.is_nan() || best0.0 <= 1e2 * EPS * (self.order() as f64) {
             return Err(LtiError::Singular {
                 what: "TransferMatrix: the pencil sE − A is singular (not a regular descriptor system)"
                     .into(),
             });
         }
-        Ok(best.1)
+        // Stage 2: finite eigenvalues λᵢ = μ − 1/νᵢ from the standard eigenvalues νᵢ of
+        // (μE − A)⁻¹E (νᵢ = 0 for infinite ones; no QZ needed), then candidates log-spread over
+        // their magnitudes, slightly off the magnitudes themselves.
+        let mu = best0.1;
+        let k0 = inverse("TransferMatrix: shifted pencil", &(&self.e * mu - &self.a))?;
+        let kn = &k0 * &self.e;
+        let nu = crate::eig::eigenvalues(&kn)?;
+        let nscale = crate::linalg::norm_2(&kn)?;
+        let mags: Vec<f64> = nu
+            .iter()
+            .filter(|v| v.norm() > 1e-8 * nscale)
+            .map(|v| (Complex64::new(mu, 0.0) - v.inv()).norm())
+            .filter(|m| *m > 0.0 && m.is_finite())
+            .collect();
+        if mags.is_empty() {
+            return Ok(mu);
+        }
+        let lo = mags.iter().copied().fold(f64::INFINITY, f64::min);
+        let hi = mags.iter().copied().fold(0.0, f64::max);
+        let rhos: Vec<f64> = logspace(lo, hi, 12).iter().map(|r| r * 1.137).collect();
+        Ok(pick(&rhos, best0)?.1)
     }
 
     /// Minimal proper w-system of T(λ + 1/w) (steps 1–3); returns (λ, system).
@@ -540,162 +552,18 @@ impl TransferMatrix {
     }
 }
 
-// ---------------------------------------------------------------------------------------------
-// Private minimal realization and SISO zeros (temporary, until `staircase`/`zeros` are merged).
-// ---------------------------------------------------------------------------------------------
-
-/// Diagonal (power-of-two) balancing of (A, B, C): returns D⁻¹AD, D⁻¹B, CD.
-fn balance(a: &Mat, b: &Mat, c: &Mat) -> (Mat, Mat, Mat) {
-    let n = a.nrows();
-    let (mut a, mut b, mut c) = (a.clone(), b.clone(), c.clone());
-    for _ in 0..100 {
-        let mut changed = false;
-        for i in 0..n {
-            let mut cn = c.column(i).iter().map(|x| x.abs()).sum::<f64>();
-            let mut rn = b.row(i).iter().map(|x| x.abs()).sum::<f64>();
-            for j in 0..n {
-                if j != i {
-                    cn += a[(j, i)].abs();
-                    rn += a[(i, j)].abs();
-                }
-            }
-            if cn == 0.0 || rn == 0.0 {
-                continue;
-            }
-            let e = (0.5 * (rn / cn).log2()).round().clamp(-40.0, 40.0);
-            if e == 0.0 {
-                continue;
-            }
-            let f = 2f64.powi(e as i32);
-            if cn * f + rn / f < 0.95 * (cn + rn) {
-                a.column_mut(i).scale_mut(f);
-                c.column_mut(i).scale_mut(f);
-                a.row_mut(i).scale_mut(1.0 / f);
-                b.row_mut(i).scale_mut(1.0 / f);
-                changed = true;
-            }
-        }
-        if !changed {
-            break;
-        }
-    }
-    (a, b, c)
-}
-
-/// Controllable part of (A, B, C) by the orthogonal controllability staircase; `tol` absolute.
-fn controllable_part(a: &Mat, b: &Mat, c: &Mat, tol: f64) -> Result<(Mat, Mat, Mat)> {
-    let n = a.nrows();
-    let (mut a, mut b, mut c) = (a.clone(), b.clone(), c.clone());
-    let mut k0 = 0usize;
-    let mut prev = 0usize; // start column of the block feeding the remaining part
-    let mut first = true;
-    while k0 < n {
-        let rem = n - k0;
-        let blk = if first {
-            b.rows(k0, rem).into_owned()
-        } else {
-            a.view((k0, prev), (rem, k0 - prev)).into_owned()
-        };
-        if blk.ncols() == 0 {
-            break;
-        }
-        let (u, s, _) = crate::linalg::svd_full(&blk)?;
-        let r = s.iter().filter(|&&x| x > tol).count();
-        if r == 0 {
-            break;
-        }
-        // rows k0.. ← Uᵀ rows, columns k0.. ← columns U
-        let ar = u.transpose() * a.rows(k0, rem);
-        a.rows_mut(k0, rem).copy_from(&ar);
-        let ac = a.columns(k0, rem) * &u;
-        a.columns_mut(k0, rem).copy_from(&ac);
-        let br = u.transpose() * b.rows(k0, rem);
-        b.rows_mut(k0, rem).copy_from(&br);
-        let cc = c.columns(k0, rem) * &u;
-        c.columns_mut(k0, rem).copy_from(&cc);
-        prev = k0;
-        k0 += r;
-        first = false;
-    }
-    Ok((
-        a.view((0, 0), (k0, k0)).into_owned(),
-        b.rows(0, k0).into_owned(),
-        c.columns(0, k0).into_owned(),
-    ))
-}
-
-/// Minimal realization (balancing, then controllable and observable parts by orthogonal
-/// staircases). `rtol` relative to max(‖A‖, ‖B‖) resp. max(‖A‖, ‖C‖) after scaling B and C to
-/// the norm of A; default [`MINREAL_RTOL`]. Keeps the domain.
+/// Minimal realization used by this module and by [`crate::rational`]: the orthogonal staircase
+/// [`crate::staircase::minreal`] with relative tolerance `rtol` (default [`MINREAL_RTOL`], looser
+/// than the staircase default because the Möbius-transformed models carry rounding errors of the
+/// shift-and-invert step), followed by diagonal power-of-2 scaling
+/// ([`crate::staircase::scale_state`]) of the result. Keeps the domain.
 pub(crate) fn minreal_ss(sys: &StateSpace, rtol: Option<f64>) -> Result<StateSpace> {
-    let rtol = rtol.unwrap_or(MINREAL_RTOL);
-    let n = sys.order();
-    if n == 0 {
-        return Ok(sys.clone());
+    let m = crate::staircase::minreal(sys, Some(rtol.unwrap_or(MINREAL_RTOL)))?;
+    if m.order() == 0 {
+        return Ok(m);
     }
-    let (a, b, c) = balance(sys.a(), sys.b(), sys.c());
-    let na = fro(&a);
-    let (nb, nc) = (fro(&b), fro(&c));
-    if nb == 0.0 || nc == 0.0 {
-        return StateSpace::static_gain(sys.d().clone(), sys.domain());
-    }
-    let scale_of = |x: f64| if na > 0.0 { na / x } else { 1.0 };
-    let (sb, sc) = (scale_of(nb), scale_of(nc));
-    let (sb, sc, tol) = if na > 0.0 {
-        (sb, sc, rtol * na)
-    } else {
-        (1.0, 1.0, rtol * nb.max(nc))
-    };
-    let (a1, b1, c1) = controllable_part(&a, &(&b * sb), &(&c * sc), tol)?;
-    let (a2t, c2t, b2t) =
-        controllable_part(&a1.transpose(), &c1.transpose(), &b1.transpose(), tol)?;
-    let (a2, b2, c2) = (a2t.transpose(), b2t.transpose() / sb, c2t.transpose() / sc);
-    let (a3, b3, c3) = balance(&a2, &b2, &c2);
-    StateSpace::with_domain(a3, b3, c3, sys.d().clone(), sys.domain())
-}
-
-/// Finite zeros of a MINIMAL SISO system (temporary). D ≠ 0: eigenvalues of A − B C / D.
-/// D = 0: the n − r finite generalized eigenvalues of the Rosenbrock pencil of smallest modulus,
-/// r the relative degree from the Markov parameters.
-pub(crate) fn siso_zeros(sys: &StateSpace) -> Result<Vec<Complex64>> {
-    let n = sys.order();
-    let d = sys.d()[(0, 0)];
-    let (a, b, c) = (sys.a(), sys.b(), sys.c());
-    if n == 0 {
-        return Ok(Vec::new());
-    }
-    if d != 0.0 {
-        return crate::eig::eigenvalues(&(a - b * c / d));
-    }
-    // relative degree
-    let mut v = b.clone();
-    let mut r = n;
-    for k in 0..n {
-        let mk = (c * &v)[(0, 0)].abs();
-        if mk > 1e-9 * fro(c) * fro(&v) {
-            r = k + 1;
-            break;
-        }
-        v = a * v;
-    }
-    let nz = n - r;
-    if nz == 0 {
-        return Ok(Vec::new());
-    }
-    let big_a = block2(a, b, c, &Mat::zeros(1, 1));
-    let big_e = block_diag(&Mat::identity(n, n), &Mat::zeros(1, 1));
-    let ge = crate::eig::generalized_eigenvalues(&big_a, &big_e)?;
-    let mut f: Vec<Complex64> = ge.iter().filter_map(|g| g.finite(0.0)).collect();
-    f.sort_by(|x, y| {
-        x.norm()
-            .partial_cmp(&y.norm())
-            .unwrap_or(std::cmp::Ordering::Equal)
-    });
-    f.truncate(nz);
-    // make the set closed under conjugation
-    let mut z = f;
-    crate::eig::sort_complex(&mut z);
-    Ok(z)
+    let (_, a, b, c) = crate::staircase::scale_state(m.a(), m.b(), m.c());
+    StateSpace::with_domain(a, b, c, m.d().clone(), m.domain())
 }
 
 #[cfg(test)]
@@ -921,6 +789,8 @@ mod tests {
             assert!(rel(&o.eval(s).unwrap(), &direct) < 1e-9);
         }
         assert!(ss.is_stable().unwrap());
+        assert!(crate::staircase::is_controllable(&ss).unwrap());
+        assert!(crate::staircase::is_observable(&ss).unwrap());
         // order: C (2) + zeros of M (transmission zeros) + A_m modes of the resolvent (4)
         assert!(ss.order() <= 2 + 4 + 4, "{}", ss.order());
     }
@@ -974,7 +844,13 @@ mod tests {
                 let want: Vec<f64> = want.iter().map(|x| x / lead).collect();
                 let sc = want.iter().fold(0.0f64, |m, x| m.max(x.abs()));
                 for (g, w) in got.iter().zip(&want) {
-                    assert!((g - w).abs() <= 1e-9 * sc, "{got:?} vs {want:?}");
+                    // each coefficient to 1e-9 relative (exact zeros: 1e-12 of the largest)
+                    let t = if *w != 0.0 {
+                        1e-9 * w.abs()
+                    } else {
+                        1e-12 * sc
+                    };
+                    assert!((g - w).abs() <= t, "{got:?} vs {want:?}");
                 }
             };
             cmp(&back.den, &d);
@@ -1009,5 +885,60 @@ mod tests {
             assert!((v - want).norm() / want.norm() < 1e-10);
         }
         assert_eq!(prod.order(), 3);
+    }
+
+    #[test]
+    fn first_order_and_cancellation_and_errors() {
+        // 1×1 descriptor (faer QZ is bypassed)
+        let g = tm(&rat(&[2.0], &[1.0, 3.0]));
+        let ss = g.to_state_space().unwrap();
+        assert_eq!(ss.order(), 1);
+        assert!((ss.a()[(0, 0)] + 3.0).abs() < 1e-12);
+        let p = g.poles().unwrap();
+        assert!(p.len() == 1 && (p[0] - c(-3.0, 0.0)).norm() < 1e-12);
+        // G − G = 0 (order 0, zero gain); 2.5·G evaluates as expected
+        let z = g.sub(&g).unwrap().to_state_space().unwrap();
+        assert_eq!(z.order(), 0);
+        assert!(z.d()[(0, 0)].abs() < 1e-14);
+        let v = g.scale(2.5).eval(c(0.0, 1.0)).unwrap()[(0, 0)];
+        assert!((v - c(5.0, 0.0) / c(3.0, 1.0)).norm() < 1e-14);
+        // errors: non-square inverse, singular pencil (inverse of the zero gain), shape mismatch
+        let ns = TransferMatrix::gain(Mat::zeros(1, 2)).unwrap();
+        assert!(matches!(ns.inv(), Err(LtiError::Dimension { .. })));
+        let zi = TransferMatrix::gain(Mat::zeros(1, 1))
+            .unwrap()
+            .inv()
+            .unwrap();
+        assert!(matches!(
+            zi.to_state_space(),
+            Err(LtiError::Singular { .. })
+        ));
+        assert!(matches!(g.add(&ns), Err(LtiError::Dimension { .. })));
+        assert!(matches!(ns.mul(&ns), Err(LtiError::Dimension { .. })));
+        assert!(Rational::new(vec![1.0], vec![0.0, 0.0]).is_err());
+        assert!(Rational::new(vec![f64::NAN], vec![1.0]).is_err());
+    }
+
+    #[test]
+    fn filter_times_m_inverse_as_rational() {
+        // C M⁻¹ = 15000 (s² + 134.5 s + 1193) / ((s + 15000)(−1.339e−3 s − 133.9))
+        let t = tm(&rat(&[15000.0], &[1.0, 15000.0]))
+            .mul(&tm(&m_siso()).inv().unwrap())
+            .unwrap();
+        let r = &t.to_rational_matrix().unwrap()[0][0];
+        let k = 15000.0 / -1.339e-3;
+        let want_num = [k, k * 134.5, k * 1193.0];
+        let want_den = [1.0, 15000.0 + 133.9 / 1.339e-3, 15000.0 * 133.9 / 1.339e-3];
+        assert_eq!(r.num.len(), 3);
+        assert_eq!(r.den.len(), 3);
+        for (g, w) in r.num.iter().zip(&want_num) {
+            assert!(
+                (g - w).abs() <= 1e-8 * want_num[0].abs().max(want_num[2].abs()),
+                "{r:?}"
+            );
+        }
+        for (g, w) in r.den.iter().zip(&want_den) {
+            assert!((g - w).abs() <= 1e-9 * w.abs(), "{r:?}");
+        }
     }
 }
