@@ -941,4 +941,66 @@ mod tests {
             assert!((g - w).abs() <= 1e-9 * w.abs(), "{r:?}");
         }
     }
+
+    #[test]
+    fn mimo_g_of_dissertation_3_4_1() {
+        // G = H0 − H5 P with H5 = H0 C H1 M⁻¹ (3.15), F = 0
+        let (psys, msys) = f16();
+        let h0s = StateSpace::new_strictly_proper(
+            psys.a().clone(),
+            psys.b().clone(),
+            Mat::identity(4, 4),
+        )
+        .unwrap();
+        let h0 = TransferMatrix::from_ss(&h0s).unwrap();
+        let p = TransferMatrix::from_ss(&psys).unwrap();
+        let mi = TransferMatrix::from_ss(&msys).unwrap().inv().unwrap();
+        let cf = filter2();
+        let i2 = TransferMatrix::identity(2);
+        let inner = mi.mul(&p).unwrap().sub(&i2).unwrap();
+        let h1 = i2.add(&inner.mul(&cf).unwrap()).unwrap().inv().unwrap();
+        let h5 = h0.mul(&cf).unwrap().mul(&h1).unwrap().mul(&mi).unwrap();
+        let g = h0.sub(&h5.mul(&p).unwrap()).unwrap();
+        // Built in one go (34 descriptor states, factors repeated) the default tolerance 1e-10
+        // leaves near-cancelling copies (order 27 and an apparent polynomial part): known
+        // limitation. Reducing the proper intermediate H1 first (or a looser tolerance) works.
+        assert!(matches!(g.to_state_space(), Err(LtiError::Improper { .. })));
+        let h1r = TransferMatrix::from_ss(&h1.to_state_space().unwrap()).unwrap();
+        let h5r = h0.mul(&cf).unwrap().mul(&h1r).unwrap().mul(&mi).unwrap();
+        let gr = h0.sub(&h5r.mul(&p).unwrap()).unwrap();
+        let ss = gr.to_state_space().unwrap();
+        let ss_loose = g.to_state_space_tol(Some(1e-7)).unwrap();
+        eprintln!(
+            "G(s): descriptor order {} (with reduced H1: {}), minimal order {} (one-go, tol 1e-7: {})",
+            g.order(),
+            gr.order(),
+            ss.order(),
+            ss_loose.order()
+        );
+        assert!(ss.d().norm() < 1e-9);
+        for s in pts().into_iter().take(3) {
+            let id = DMatrix::<Complex64>::identity(2, 2);
+            let miv = msys.eval(s).unwrap().try_inverse().unwrap();
+            let pv = psys.eval(s).unwrap();
+            let h1v = (&id + (&miv * &pv - &id) * filter2_at(s))
+                .try_inverse()
+                .unwrap();
+            let h0v = h0s.eval(s).unwrap();
+            let direct = &h0v - &h0v * filter2_at(s) * h1v * miv * pv;
+            let h0v = h0v.clone();
+            // error relative to the size of the cancelling terms H0 and H5 P (the direct formula
+            // itself cancels digits at high frequency, where |G| ≪ |H0|)
+            let err = (&ss.eval(s).unwrap() - &direct).norm() / h0v.norm();
+            let err2 = (&ss_loose.eval(s).unwrap() - &direct).norm() / h0v.norm();
+            eprintln!("G at {s}: err {err:e} (tol 1e-7 one-go: {err2:e})");
+            // known limitation: at |s| ≥ 300 the reduced route is only ~2e-7 accurate
+            let (t1, t2) = if s.norm() < 100.0 {
+                (1e-8, 1e-5)
+            } else {
+                (1e-6, 1e-3)
+            };
+            assert!(err < t1, "{s}: {err}");
+            assert!(err2 < t2, "{s}: {err2}");
+        }
+    }
 }
