@@ -32,6 +32,12 @@
 //!
 //! Minimal realizations use [`crate::staircase::minreal`] with the relative tolerance
 //! [`MINREAL_RTOL`] (see [`TransferMatrix::to_state_space_tol`]).
+//!
+//! Limitation: one conversion of a long composition with repeated factors (e.g.
+//! G = H0 − H0 C H1 M⁻¹ P of (3.15) built in one go, 34 descriptor states) leaves near-cancelling
+//! copies at the default tolerance and may even be reported improper. Convert PROPER
+//! intermediates (such as H1) with `to_state_space` and re-wrap them with `from_ss` before
+//! composing further, or pass a looser tolerance (accuracy then drops to ~1e-6).
 
 use crate::linalg::{block2, block_diag, check_finite, check_square, hcat, inverse, vcat, EPS};
 use crate::rational::Rational;
