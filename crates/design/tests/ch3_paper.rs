@@ -213,7 +213,7 @@ fn bad_designs_are_errors_naming_the_field() {
     assert!(e.contains("[desired]"), "{e}");
     // Improper C M⁻¹: a static filter.
     let mut pr = f16_lateral();
-    pr.filter = TransferMatrix::gain(Mat::identity(2, 2));
+    pr.filter = TransferMatrix::gain(Mat::identity(2, 2)).unwrap();
     let e = Structure::new(&pr).unwrap_err().to_string();
     assert!(e.contains("[filter]") && e.contains("3.21"), "{e}");
     // Mismatched filter size.

@@ -122,17 +122,17 @@ impl Conditions {
             &StateSpace::new(acl.clone(), Mat::identity(n, n), acl, Mat::identity(n, n))
                 .step("s(sI − A_p + B_pF)⁻¹")?,
         ).step("state space → transfer matrix")?;
-        let h5_hin = t.h5.mul(&t.h_in).step("H5 H_in")?;
+        // s H5 H_in = H5 (s H_in) and s H1 M⁻¹ H_in = H1 M⁻¹ (s H_in), with s H_in exact.
+        let h5_s_hin = t.h5.mul(&t.s_h_in).step("s H5 H_in")?;
         let rho1_tm = s_resolvent
-            .sub(&h5_hin.mul_s())
+            .sub(&h5_s_hin)
             .step("s(sI − A_p + B_pF)⁻¹ − sH5 H_in (3.23)")?;
-        let h1_minv_hin = t
+        let s_h1_minv_hin = t
             .h1
             .mul(&t.minv)
             .step("H1 M⁻¹")?
-            .mul(&t.h_in)
-            .step("H1 M⁻¹ H_in")?;
-        let s_h1_minv_hin = h1_minv_hin.mul_s();
+            .mul(&t.s_h_in)
+            .step("s H1 M⁻¹ H_in")?;
         let s_c_h1_minv_hin = t.c.mul(&s_h1_minv_hin).step("s C H1 M⁻¹ H_in")?;
         let xo = StateSpace::new_strictly_proper(
             s.o.a().clone(),

@@ -102,12 +102,18 @@ fn desired_realization(pr: &SdL1Problem) -> Result<StateSpace, DesignError> {
             ),
         ));
     }
-    if sys.d().iter().any(|&x| x != 0.0) {
+    // A transfer function realized through the descriptor algebra carries a rounding-level D;
+    // anything above 1e-10 of the gain scale ‖C‖‖B‖/‖A‖ is a real feedthrough.
+    let scale = l1sd_lti::linalg::norm_inf(sys.c()) * l1sd_lti::linalg::norm_inf(sys.b())
+        / l1sd_lti::linalg::norm_inf(sys.a()).max(f64::MIN_POSITIVE);
+    if l1sd_lti::linalg::norm_inf(sys.d()) > 1e-10 * scale.max(f64::MIN_POSITIVE) {
         return Err(DesignError::invalid(
             "[desired]",
             "M(s) must be strictly proper, (3.4)",
         ));
     }
+    let sys = StateSpace::new_strictly_proper(sys.a().clone(), sys.b().clone(), sys.c().clone())
+        .step("[desired]")?;
     if sys.order() < q {
         return Err(DesignError::invalid(
             "[desired]",
@@ -187,6 +193,10 @@ impl Structure {
         }
         let xm = StateSpace::new_strictly_proper(am.clone(), Mat::identity(nm, nm), cm.clone())
             .step("C_m(sI − A_m)⁻¹")?;
+        // Realize the proper C M⁻¹ first, so that the improper modes of M⁻¹ are removed before
+        // the product with C_m(sI − A_m)⁻¹.
+        let c_minv = TransferMatrix::from_ss(&c_minv.to_state_space().step("C(s)M⁻¹(s)")?)
+            .step("C(s)M⁻¹(s)")?;
         let o_tm = c_minv
             .mul(&TransferMatrix::from_ss(&xm).step("state space → transfer matrix")?)
             .step("O(s) (3.7)")?;

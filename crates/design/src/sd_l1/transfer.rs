@@ -34,6 +34,40 @@ pub struct Transfers {
     pub g: TransferMatrix,
     /// H_in(s) = C_p(sI − A_p + B_pF)⁻¹ − C_m(sI − A_m)⁻¹C_m†C_p (3.16).
     pub h_in: TransferMatrix,
+    /// s·H_in(s), realized exactly as a strictly proper system (see [`s_times_h_in`]).
+    pub s_h_in: TransferMatrix,
+}
+
+/// s·H_in(s) of (3.16), realized exactly.
+///
+/// With X(s) = (sI − A)⁻¹ = (I + A X(s))/s and K = C_m†C_p,
+/// s H_in(s) = (C_p − C_m K) + C_p A_cl (sI − A_cl)⁻¹ − C_m A_m (sI − A_m)⁻¹ K.
+/// Because C_m has full row rank, C_m C_m† = I and C_p − C_m K = 0 exactly: the constant term
+/// is a rounding residue, and dropping it gives an exact strictly proper realization. This keeps
+/// s H5 H_in, s H1 M⁻¹ H_in and s C H1 M⁻¹ H_in of (3.23), (3.29) free of the near-cancelling
+/// polynomial parts that forming s·H_in numerically would leave (Remark 3.1).
+pub fn s_times_h_in(
+    acl: &Mat,
+    cp: &Mat,
+    s: &Structure,
+) -> Result<TransferMatrix, DesignError> {
+    let n = acl.nrows();
+    let nm = s.nm();
+    let k = &s.cm_pinv * cp;
+    let residue = cp - &s.cm * &k;
+    let scale = l1sd_lti::linalg::norm_inf(cp).max(f64::MIN_POSITIVE);
+    if l1sd_lti::linalg::norm_inf(&residue) > 1e-9 * scale {
+        return Err(DesignError::invalid(
+            "[desired]",
+            "C_m must have full row rank (C_m C_m† = I) for s·H_in of (3.16) to be proper",
+        ));
+    }
+    let a = l1sd_lti::linalg::block_diag(acl, &s.am);
+    let b = l1sd_lti::linalg::vcat(&Mat::identity(n, n), &k);
+    let c = l1sd_lti::linalg::hcat(&(cp * acl), &(-(&s.cm * &s.am)));
+    let _ = nm;
+    TransferMatrix::from_ss(&StateSpace::new_strictly_proper(a, b, c).step("s·H_in(s)")?)
+        .step("s·H_in(s)")
 }
 
 /// Replaces a proper transfer matrix by its minimal realization (keeps descriptor sizes small
@@ -101,6 +135,7 @@ impl Transfers {
                 .step("H_in(s)")?,
         ).step("state space → transfer matrix")?;
         let h_in = xin.sub(&xm).step("H_in(s) (3.16)")?;
+        let s_h_in = s_times_h_in(&(plant.a() - plant.b() * &pr.f), plant.c(), s)?;
         Ok(Transfers {
             c,
             minv,
@@ -114,6 +149,7 @@ impl Transfers {
             h5,
             g,
             h_in,
+            s_h_in,
         })
     }
 }
