@@ -144,8 +144,8 @@ fn stiff_uav_norm_of_g_matches_exact_value() {
         },
     };
     let s = Structure::new(&pr).unwrap();
-    let c = Conditions::new(&pr, &s).unwrap();
-    let g = c.norms.g.unwrap();
+    let t = l1sd_design::sd_l1::transfer::Transfers::new(&pr, &s).unwrap();
+    let g = l1sd_design::sd_l1::conditions::l1_of(&t.g, "G").unwrap().unwrap();
     assert!((g / 1.8240e-2 - 1.0).abs() < 1e-3, "‖G‖ = {g}");
 }
 
@@ -237,3 +237,5 @@ fn model_spec_round_trip() {
     let both: ModelSpec = toml::from_str("num = [1.0]\nden = [1.0, 1.0]\na = [[1.0]]").unwrap();
     assert!(both.to_model("plant").unwrap_err().to_string().contains("only one"));
 }
+
+

@@ -14,7 +14,7 @@ use serde::Serialize;
 
 /// L1 norm of a proper transfer matrix; `None` when it is unstable (the norm is infinite).
 pub fn l1_of(t: &TransferMatrix, what: &str) -> Result<Option<f64>, DesignError> {
-    let ss = t.to_state_space().step(what)?;
+    let ss = super::transfer::as_state_space(t, what)?;
     match l1_norm(&ss) {
         Ok(v) => Ok(Some(v)),
         Err(LtiError::Unstable { .. }) => Ok(None),
@@ -110,7 +110,7 @@ impl Conditions {
         let b = pr.bounds;
         let q = s.q;
         let n = pr.plant.order();
-        let h1_ss = t.h1.to_state_space().step("H1(s)")?;
+        let h1_ss = crate::sd_l1::transfer::as_state_space(&t.h1, "H1(s)")?;
         let h1_poles = h1_ss.poles().step("poles of H1")?;
         let h1_stable = h1_poles.iter().all(|p| p.re < 0.0);
         let l_rho_r = l_delta(b.gamma1_bar, b.rho_r, b.k_delta, &pr.f);
@@ -129,9 +129,7 @@ impl Conditions {
             .step("s(sI − A_p + B_pF)⁻¹ − sH5 H_in (3.23)")?;
         let s_h1_minv_hin = t
             .h1
-            .mul(&t.minv)
-            .step("H1 M⁻¹")?
-            .mul(&t.s_h_in)
+            .mul(&t.minv_times(&t.s_h_in, "M⁻¹ s H_in")?)
             .step("s H1 M⁻¹ H_in")?;
         let s_c_h1_minv_hin = t.c.mul(&s_h1_minv_hin).step("s C H1 M⁻¹ H_in")?;
         let xo = StateSpace::new_strictly_proper(
@@ -192,7 +190,7 @@ impl Conditions {
                 .step("H5 C_m (sI − A_m)⁻¹")?,
             "Ψ (3.29)",
         )?;
-        let psi_system = psi_tm.to_state_space().step("Ψ (3.29)")?;
+        let psi_system = crate::sd_l1::transfer::as_state_space(&psi_tm, "Ψ (3.29)")?;
         Ok(Conditions {
             transfers: t,
             h1_poles,

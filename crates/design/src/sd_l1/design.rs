@@ -182,25 +182,37 @@ impl Structure {
                 ),
             ));
         }
-        let mtf = TransferMatrix::from_ss(&m).step("state space → transfer matrix")?;
-        let minv = mtf.inv().step("M⁻¹(s)")?;
-        let c_minv = filter.mul(&minv).step("C(s)M⁻¹(s)")?;
-        if !c_minv.is_proper().step("C(s)M⁻¹(s) (3.21)")? {
-            return Err(DesignError::invalid(
-                "[filter]",
-                "C(s)M⁻¹(s) is improper, violating (3.21): the relative degree of C(s) must be at least that of M(s)",
-            ));
-        }
+        let c_minv = match super::minv::MInverse::new(&m)? {
+            Some(mi) => {
+                let cs = filter.to_state_space().step("[filter]")?;
+                let Some(cs) = super::minv::strictly_proper(&cs)? else {
+                    return Err(DesignError::invalid(
+                        "[filter]",
+                        "C(s)M⁻¹(s) is improper, violating (3.21): C(s) must be strictly proper with relative degree at least that of M(s)",
+                    ));
+                };
+                TransferMatrix::from_ss(&mi.right(&cs, "C(s)M⁻¹(s)")?).step("C(s)M⁻¹(s)")?
+            }
+            None => {
+                let mtf = TransferMatrix::from_ss(&m).step("state space → transfer matrix")?;
+                let minv = mtf.inv().step("M⁻¹(s)")?;
+                let c_minv = filter.mul(&minv).step("C(s)M⁻¹(s)")?;
+                if !c_minv.is_proper().step("C(s)M⁻¹(s) (3.21)")? {
+                    return Err(DesignError::invalid(
+                        "[filter]",
+                        "C(s)M⁻¹(s) is improper, violating (3.21): the relative degree of C(s) must be at least that of M(s)",
+                    ));
+                }
+                TransferMatrix::from_ss(&crate::sd_l1::transfer::as_state_space(&c_minv, "C(s)M⁻¹(s)")?)
+                    .step("C(s)M⁻¹(s)")?
+            }
+        };
         let xm = StateSpace::new_strictly_proper(am.clone(), Mat::identity(nm, nm), cm.clone())
             .step("C_m(sI − A_m)⁻¹")?;
-        // Realize the proper C M⁻¹ first, so that the improper modes of M⁻¹ are removed before
-        // the product with C_m(sI − A_m)⁻¹.
-        let c_minv = TransferMatrix::from_ss(&c_minv.to_state_space().step("C(s)M⁻¹(s)")?)
-            .step("C(s)M⁻¹(s)")?;
         let o_tm = c_minv
             .mul(&TransferMatrix::from_ss(&xm).step("state space → transfer matrix")?)
             .step("O(s) (3.7)")?;
-        let o_min = o_tm.to_state_space().step("O(s) (3.7)")?;
+        let o_min = crate::sd_l1::transfer::as_state_space(&o_tm, "O(s) (3.7)")?;
         let o = if o_min.order() > 0 && o_min.is_stable().step("O(s)")? {
             balanced_realization(&o_min).step("O(s): balanced realization")?.0
         } else {

@@ -11,6 +11,7 @@
 pub mod bounds;
 pub mod conditions;
 pub mod design;
+pub mod minv;
 pub mod problem;
 pub mod report;
 pub mod transfer;

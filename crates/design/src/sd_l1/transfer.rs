@@ -2,6 +2,7 @@
 //! (M⁻¹(s) is improper) and reduced to minimal proper state space where they are proper.
 
 use super::design::Structure;
+use super::minv::MInverse;
 use super::problem::SdL1Problem;
 use crate::error::{Context, DesignError};
 use l1sd_lti::algebra::TransferMatrix;
@@ -36,6 +37,8 @@ pub struct Transfers {
     pub h_in: TransferMatrix,
     /// s·H_in(s), realized exactly as a strictly proper system (see [`s_times_h_in`]).
     pub s_h_in: TransferMatrix,
+    /// M⁻¹ = G s + R when C_m B_m is nonsingular (exact products, see [`MInverse`]).
+    pub m_inverse: Option<MInverse>,
 }
 
 /// s·H_in(s) of (3.16), realized exactly.
@@ -73,8 +76,25 @@ pub fn s_times_h_in(
 /// Replaces a proper transfer matrix by its minimal realization (keeps descriptor sizes small
 /// and removes exact cancellations early).
 pub fn compact(t: TransferMatrix, what: &str) -> Result<TransferMatrix, DesignError> {
-    let ss = t.to_state_space().step(what)?;
+    let ss = as_state_space(&t, what)?;
     Ok(TransferMatrix::from_ss(&ss).step("state space → transfer matrix")?)
+}
+
+/// A proper transfer matrix as a minimal state space. When the descriptor has E = I (an
+/// ordinary state space, e.g. a product of proper systems) the orthogonal staircase `minreal`
+/// is applied directly with its tight default tolerance; the shift-and-invert conversion of the
+/// descriptor algebra, whose rank decisions are taken in the w = 1/(s − λ) domain, is used only
+/// for genuine descriptors. On stiff systems (poles from −0.7 to −8e4) the w-domain decisions
+/// removed near pole–zero pairs (relative distance 1e−6) that carry 5 % of an L1 norm.
+pub fn as_state_space(t: &TransferMatrix, what: &str) -> Result<StateSpace, DesignError> {
+    let n = t.order();
+    if *t.e() == Mat::identity(n, n) {
+        let ss = StateSpace::new(t.a().clone(), t.b().clone(), t.c().clone(), t.d().clone())
+            .step(what)?;
+        l1sd_lti::staircase::minreal(&ss, None).step(what)
+    } else {
+        t.to_state_space().step(what)
+    }
 }
 
 impl Transfers {
@@ -94,19 +114,40 @@ impl Transfers {
         ).step("state space → transfer matrix")?;
         let m = StateSpace::new_strictly_proper(s.am.clone(), s.bm.clone(), s.cm.clone())
             .step("M(s)")?;
-        let minv = TransferMatrix::from_ss(&m).step("state space → transfer matrix")?.inv().step("M⁻¹(s)")?;
+        let minv = TransferMatrix::from_ss(&m)
+            .step("state space → transfer matrix")?
+            .inv()
+            .step("M⁻¹(s)")?;
         let c = pr.filter.clone();
         let iq = TransferMatrix::identity(q);
-        let c_minv = compact(c.mul(&minv).step("C(s)M⁻¹(s)")?, "C(s)M⁻¹(s)")?;
-        let minv_p = compact(minv.mul(&p).step("M⁻¹(s)P(s)")?, "M⁻¹(s)P(s)")?;
+        let mut t = Transfers {
+            c: c.clone(),
+            minv,
+            c_minv: iq.clone(),
+            p: p.clone(),
+            h0: h0.clone(),
+            h1: iq.clone(),
+            h2: iq.clone(),
+            h3: iq.clone(),
+            h4: iq.clone(),
+            h5: iq.clone(),
+            g: iq.clone(),
+            h_in: iq.clone(),
+            s_h_in: iq.clone(),
+            m_inverse: MInverse::new(&m)?,
+        };
+        let c_minv = t.times_minv(&c, "C(s)M⁻¹(s)")?;
+        let minv_p = t.minv_times(&p, "M⁻¹(s)P(s)")?;
         let e = minv_p.sub(&iq).step("M⁻¹P − I")?;
-        let h1 = compact(
-            iq.add(&e.mul(&c).step("(M⁻¹P − I)C")?)
-                .step("I + (M⁻¹P − I)C")?
-                .inv()
-                .step("H1(s)")?,
-            "H1(s)",
-        )?;
+        // H1 = (I + (M⁻¹P − I)C)⁻¹: the bracket is proper with D = I (C strictly proper), so its
+        // inverse is formed in state space by the exact formula.
+        let x1 = iq
+            .add(&e.mul(&c).step("(M⁻¹P − I)C")?)
+            .step("I + (M⁻¹P − I)C")?
+            .to_state_space()
+            .step("I + (M⁻¹P − I)C")?;
+        let h1 = TransferMatrix::from_ss(&super::minv::ss_inverse(&x1, "H1(s)")?).step("H1(s)")?;
+        let h1 = compact(h1, "H1(s)")?;
         let h0c = h0.mul(&c).step("H0 C")?;
         let h0ch1 = compact(h0c.mul(&h1).step("H0 C H1")?, "H0 C H1")?;
         let h2 = compact(
@@ -116,16 +157,20 @@ impl Transfers {
         )?;
         let h3 = compact(h1.mul(&minv_p).step("H3(s)")?, "H3(s)")?;
         let h4 = compact(h1.mul(&e).step("H4(s)")?, "H4(s)")?;
-        let h5 = compact(
-            h0.mul(&c)
-                .step("H0 C")?
-                .mul(&h1)
-                .step("H0 C H1")?
-                .mul(&minv)
-                .step("H5(s)")?,
-            "H5(s)",
-        )?;
-        let g = compact(h0.sub(&h5.mul(&p).step("H5 P")?).step("G(s)")?, "G(s)")?;
+        let h5 = t.times_minv(&h0ch1, "H5(s)")?;
+        let g = {
+            let acl = plant.a() - plant.b() * &pr.f;
+            let cm_ss = t.c_minv_ss(&c_minv)?;
+            let cf = crate::sd_l1::transfer::as_state_space(&c, "C(s)")?;
+            TransferMatrix::from_ss(&super::minv::g_closed_loop(
+                &acl,
+                plant.b(),
+                plant.c(),
+                &cm_ss,
+                &cf,
+            )?)
+            .step("G(s)")?
+        };
         let xin = TransferMatrix::from_ss(
             &StateSpace::new_strictly_proper(acl, Mat::identity(n, n), plant.c().clone())
                 .step("H_in(s)")?,
@@ -136,20 +181,44 @@ impl Transfers {
         ).step("state space → transfer matrix")?;
         let h_in = xin.sub(&xm).step("H_in(s) (3.16)")?;
         let s_h_in = s_times_h_in(&(plant.a() - plant.b() * &pr.f), plant.c(), s)?;
-        Ok(Transfers {
-            c,
-            minv,
-            c_minv,
-            p,
-            h0,
-            h1,
-            h2,
-            h3,
-            h4,
-            h5,
-            g,
-            h_in,
-            s_h_in,
-        })
+        t.c_minv = c_minv;
+        t.h1 = h1;
+        t.h2 = h2;
+        t.h3 = h3;
+        t.h4 = h4;
+        t.h5 = h5;
+        t.g = g;
+        t.h_in = h_in;
+        t.s_h_in = s_h_in;
+        Ok(t)
+    }
+}
+
+impl Transfers {
+    /// C(s)M⁻¹(s) as a minimal state space.
+    fn c_minv_ss(&self, c_minv: &TransferMatrix) -> Result<StateSpace, DesignError> {
+        crate::sd_l1::transfer::as_state_space(&c_minv, "C(s)M⁻¹(s)")
+    }
+
+    /// M⁻¹(s) X(s) for a strictly proper X.
+    pub fn minv_times(&self, x: &TransferMatrix, what: &str) -> Result<TransferMatrix, DesignError> {
+        match &self.m_inverse {
+            Some(mi) => {
+                let xs = crate::sd_l1::transfer::as_state_space(&x, what)?;
+                TransferMatrix::from_ss(&mi.left(&xs, what)?).step(what)
+            }
+            None => compact(self.minv.mul(x).step(what)?, what),
+        }
+    }
+
+    /// X(s) M⁻¹(s) for a strictly proper X.
+    pub fn times_minv(&self, x: &TransferMatrix, what: &str) -> Result<TransferMatrix, DesignError> {
+        match &self.m_inverse {
+            Some(mi) => {
+                let xs = crate::sd_l1::transfer::as_state_space(&x, what)?;
+                TransferMatrix::from_ss(&mi.right(&xs, what)?).step(what)
+            }
+            None => compact(x.mul(&self.minv).step(what)?, what),
+        }
     }
 }
