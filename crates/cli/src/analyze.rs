@@ -17,7 +17,8 @@ use l1sd_lti::StateSpace;
 use serde::{Deserialize, Serialize};
 
 /// The built-in example: the F-16 lateral plant of dissertation 3.4.1.
-pub const F16_LATERAL_MODEL: &str = include_str!("../../../scenarios/models/f16-lateral-plant.toml");
+pub const F16_LATERAL_MODEL: &str =
+    include_str!("../../../scenarios/models/f16-lateral-plant.toml");
 
 #[derive(Deserialize)]
 #[serde(deny_unknown_fields)]
@@ -103,7 +104,8 @@ pub fn load_model(path: Option<&str>) -> Result<(String, StateSpace), CliError> 
     let (src, text) = match path {
         Some(p) => (
             p.to_string(),
-            std::fs::read_to_string(p).map_err(|e| CliError::Input(format!("cannot read {p}: {e}")))?,
+            std::fs::read_to_string(p)
+                .map_err(|e| CliError::Input(format!("cannot read {p}: {e}")))?,
         ),
         None => (
             "built-in: F-16 lateral plant (3.4.1)".to_string(),
@@ -147,7 +149,11 @@ pub fn analyze(
     let norms = Norms {
         l1: if stable { Some(l1_norm(sys)?) } else { None },
         h2: if stable { h2_norm(sys).ok() } else { None },
-        hinf: if stable { Some(hinf_norm(sys)?.0) } else { None },
+        hinf: if stable {
+            Some(hinf_norm(sys)?.0)
+        } else {
+            None
+        },
     };
     let sampled = match ts {
         Some(t) if sys.is_continuous() => {

@@ -113,7 +113,10 @@ pub fn render(o: &CheckOutput) -> String {
     let mut s = String::new();
     s += &format!("scenario {}: conditions of Chapter 3\n", o.scenario);
     s += &format!("  (3.20) H1(s) stable ............ {}\n", yes(r.h1_stable));
-    s += &format!("  (3.21) C(s)M^-1(s) proper ...... {}\n", yes(r.c_minv_proper));
+    s += &format!(
+        "  (3.21) C(s)M^-1(s) proper ...... {}\n",
+        yes(r.c_minv_proper)
+    );
     s += &format!("  (3.18) L_rho_r ................. {:.6}\n", r.l_rho_r);
     s += &format!(
         "  (3.23) rho_1 = {}, rho_2 = {}\n",

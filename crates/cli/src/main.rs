@@ -158,8 +158,7 @@ fn dispatch(cli: Cli) -> Result<ExitCode, CliError> {
                     }
                 }
                 ScenarioAction::Show { name } => {
-                    let Some((_, text)) = scenario::BUILTIN.iter().find(|(n, _)| *n == name)
-                    else {
+                    let Some((_, text)) = scenario::BUILTIN.iter().find(|(n, _)| *n == name) else {
                         return Err(CliError::Input(format!(
                             "no built-in scenario named '{name}' (try `l1sd scenario list`)"
                         )));

@@ -115,12 +115,7 @@ fn desired_response(d: &SdL1Design, r: &[Vec<f64>], y0: &[f64]) -> Result<Vec<Ve
     Ok(out)
 }
 
-fn stats(
-    trace: &Trace,
-    ym: &[Vec<f64>],
-    scale: f64,
-    file: &str,
-) -> CaseSummary {
+fn stats(trace: &Trace, ym: &[Vec<f64>], scale: f64, file: &str) -> CaseSummary {
     let p = trace.y.first().map(Vec::len).unwrap_or(0);
     let m = trace.u.first().map(Vec::len).unwrap_or(0);
     let mut peak = vec![0.0f64; p];
@@ -139,7 +134,13 @@ fn stats(
     }
     let rms = ss
         .iter()
-        .map(|s| if count > 0 { (s / count as f64).sqrt() } else { 0.0 })
+        .map(|s| {
+            if count > 0 {
+                (s / count as f64).sqrt()
+            } else {
+                0.0
+            }
+        })
         .collect();
     let peak_control = (0..m)
         .map(|j| trace.u.iter().map(|u| u[j].abs()).fold(0.0, f64::max))
@@ -189,10 +190,10 @@ fn write_csv(path: &Path, trace: &Trace, ym: &[Vec<f64>]) -> Result<(), CliError
     header.extend((1..=p).map(|j| format!("r{j}")));
     header.extend((1..=m).map(|j| format!("u{j}")));
     w.write_record(&header).map_err(|e| out_err(path, e))?;
-    for k in 0..trace.len() {
+    for (k, ymk) in ym.iter().enumerate().take(trace.len()) {
         let mut row = vec![format!("{}", trace.t[k])];
         row.extend(trace.y[k].iter().map(|v| format!("{v:e}")));
-        row.extend(ym[k].iter().map(|v| format!("{v:e}")));
+        row.extend(ymk.iter().map(|v| format!("{v:e}")));
         row.extend(trace.r[k].iter().map(|v| format!("{v:e}")));
         row.extend(trace.u[k].iter().map(|v| format!("{v:e}")));
         w.write_record(&row).map_err(|e| out_err(path, e))?;
@@ -244,7 +245,11 @@ fn plots(dir: &Path, suffix: &str, trace: &Trace, ym: &[Vec<f64>]) -> Result<(),
             )
         })
         .collect();
-    write_panels(&dir.join(format!("control{suffix}.svg")), &trace.t, &cpanels)
+    write_panels(
+        &dir.join(format!("control{suffix}.svg")),
+        &trace.t,
+        &cpanels,
+    )
 }
 
 /// Simulates one case; returns the trace, desired response and statistics.
@@ -307,7 +312,7 @@ pub fn simulate_case(
     };
     let mut tick = |p: Progress| {
         if let Some(b) = &bar {
-            if p.done % 1000 == 0 || p.done == p.total {
+            if p.done.is_multiple_of(1000) || p.done == p.total {
                 b.set_position(p.done as u64);
             }
         }

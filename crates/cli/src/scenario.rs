@@ -231,7 +231,7 @@ impl Scenario {
     /// The design problem of Chapter 3 described by the scenario.
     pub fn problem(&self) -> Result<SdL1Problem, CliError> {
         let plant = self.plant.to_state_space("plant")?;
-        if !matches!(self.plant.a, Some(_)) {
+        if self.plant.a.is_none() {
             return Err(CliError::Input(
                 "[plant]: give the plant as state-space matrices a, b, c (its states are simulated)"
                     .into(),

@@ -16,7 +16,7 @@ fn tmp(name: &str) -> PathBuf {
     d
 }
 
-fn write(dir: &PathBuf, file: &str, text: &str) -> String {
+fn write(dir: &std::path::Path, file: &str, text: &str) -> String {
     let p = dir.join(file);
     std::fs::write(&p, text).unwrap();
     p.display().to_string()
@@ -65,7 +65,8 @@ fn analyze_sampled_and_lifted_quadrotor_x_channel() {
     let v = json(&o);
     let uz = v["sampled"]["unstable_zeros"].as_array().unwrap();
     assert!(
-        uz.iter().any(|z| (z["re"].as_f64().unwrap() + 1.06).abs() < 0.01),
+        uz.iter()
+            .any(|z| (z["re"].as_f64().unwrap() + 1.06).abs() < 0.01),
         "{uz:?}"
     );
     assert_eq!(v["lifted"]["n"], 3);
@@ -77,7 +78,9 @@ fn analyze_unstable_model_reports_null_norms() {
     let d = tmp("unstable");
     let f = write(&d, "u.toml", "[plant]\nnum = [1.0]\nden = [1.0, -1.0]\n");
     let v = json(&l1sd(&["analyze", &f, "--json"]));
-    assert!(v["norms"]["l1"].is_null() && v["norms"]["hinf"].is_null() && v["norms"]["h2"].is_null());
+    assert!(
+        v["norms"]["l1"].is_null() && v["norms"]["hinf"].is_null() && v["norms"]["h2"].is_null()
+    );
 }
 
 #[test]
@@ -88,15 +91,34 @@ fn analyze_bad_input_exits_2_with_one_line() {
         ("badtoml", write(&d, "b1.toml", "[plant\nnum = [1.0]")),
         (
             "dims",
-            write(&d, "b2.toml", "[plant]\na = [[1.0, 0.0], [0.0, 1.0]]\nb = [[1.0]]\nc = [[1.0, 0.0]]\n"),
+            write(
+                &d,
+                "b2.toml",
+                "[plant]\na = [[1.0, 0.0], [0.0, 1.0]]\nb = [[1.0]]\nc = [[1.0, 0.0]]\n",
+            ),
         ),
-        ("nan", write(&d, "b3.toml", "[plant]\nnum = [nan]\nden = [1.0, 1.0]\n")),
-        ("inf", write(&d, "b4.toml", "[plant]\na = [[inf]]\nb = [[1.0]]\nc = [[1.0]]\n")),
+        (
+            "nan",
+            write(&d, "b3.toml", "[plant]\nnum = [nan]\nden = [1.0, 1.0]\n"),
+        ),
+        (
+            "inf",
+            write(
+                &d,
+                "b4.toml",
+                "[plant]\na = [[inf]]\nb = [[1.0]]\nc = [[1.0]]\n",
+            ),
+        ),
         ("empty", write(&d, "b5.toml", "[plant]\n")),
     ];
     for (what, f) in &cases {
         let o = l1sd(&["analyze", f]);
-        assert_eq!(o.status.code(), Some(2), "{what}: {}", String::from_utf8_lossy(&o.stderr));
+        assert_eq!(
+            o.status.code(),
+            Some(2),
+            "{what}: {}",
+            String::from_utf8_lossy(&o.stderr)
+        );
         let err = String::from_utf8_lossy(&o.stderr);
         assert_eq!(err.trim().lines().count(), 1, "{what}: {err}");
         assert!(err.starts_with("error:"), "{what}: {err}");
@@ -123,11 +145,26 @@ fn scenario_list_and_show() {
 fn check_reports_fields_and_exit_codes() {
     // At Ts = 1e-7 (3.37) fails with the stated inputs (γ0 ≈ 0.32 > γ̄0 = 0.1): exit 1.
     let o = l1sd(&["check", "--json"]);
-    assert_eq!(o.status.code(), Some(1), "{}", String::from_utf8_lossy(&o.stderr));
+    assert_eq!(
+        o.status.code(),
+        Some(1),
+        "{}",
+        String::from_utf8_lossy(&o.stderr)
+    );
     let v = json(&o);
     for k in [
-        "h1_stable", "c_minv_proper", "norm_g_l1", "rho_1", "rho_2", "l1_condition_rhs",
-        "l1_condition_holds", "gamma_0", "omega_1", "omega_2", "rho_ur", "conditions_3_37_hold",
+        "h1_stable",
+        "c_minv_proper",
+        "norm_g_l1",
+        "rho_1",
+        "rho_2",
+        "l1_condition_rhs",
+        "l1_condition_holds",
+        "gamma_0",
+        "omega_1",
+        "omega_2",
+        "rho_ur",
+        "conditions_3_37_hold",
     ] {
         assert!(v.get(k).is_some(), "missing {k}");
     }
@@ -138,7 +175,12 @@ fn check_reports_fields_and_exit_codes() {
     assert!(viol.iter().any(|x| x["equation"] == "(3.37)"));
     // Below the certified threshold (≈ 3.1e-8 s) every condition holds: exit 0.
     let o = l1sd(&["check", "--ts", "1e-8"]);
-    assert_eq!(o.status.code(), Some(0), "{}", String::from_utf8_lossy(&o.stdout));
+    assert_eq!(
+        o.status.code(),
+        Some(0),
+        "{}",
+        String::from_utf8_lossy(&o.stdout)
+    );
 }
 
 #[test]
@@ -150,11 +192,20 @@ fn check_bad_scenarios_exit_2() {
         ("unknown variable", base.replace("abs(x1)", "abs(x9)")),
         ("negative ts", base.replace("ts = 0.01", "ts = -0.01")),
         ("non-Hurwitz", base.replace("[-4.0538,", "[40.0538,")),
-        ("improper C M^-1", base.replace(
-            "diag = [{ num = [10.0], den = [1.0, 10.0] }, { num = [40.0], den = [1.0, 40.0] }]",
-            "diag = [{ num = [1.0], den = [1.0] }, { num = [1.0], den = [1.0] }]",
-        )),
-        ("dims", base.replace("b = [[0.0, 0.0], [0.0, 0.0], [-0.7331, 0.1315], [-0.0319, -0.0620]]", "b = [[0.0, 0.0], [0.0, 0.0]]")),
+        (
+            "improper C M^-1",
+            base.replace(
+                "diag = [{ num = [10.0], den = [1.0, 10.0] }, { num = [40.0], den = [1.0, 40.0] }]",
+                "diag = [{ num = [1.0], den = [1.0] }, { num = [1.0], den = [1.0] }]",
+            ),
+        ),
+        (
+            "dims",
+            base.replace(
+                "b = [[0.0, 0.0], [0.0, 0.0], [-0.7331, 0.1315], [-0.0319, -0.0620]]",
+                "b = [[0.0, 0.0], [0.0, 0.0]]",
+            ),
+        ),
     ];
     for (what, text) in cases {
         assert_ne!(text, base, "{what}: replacement did not apply");
@@ -165,7 +216,12 @@ fn check_bad_scenarios_exit_2() {
         } else {
             l1sd(&["check", &f])
         };
-        assert_eq!(o.status.code(), Some(2), "{what}: {}", String::from_utf8_lossy(&o.stderr));
+        assert_eq!(
+            o.status.code(),
+            Some(2),
+            "{what}: {}",
+            String::from_utf8_lossy(&o.stderr)
+        );
         let err = String::from_utf8_lossy(&o.stderr);
         assert!(err.starts_with("error:"), "{what}: {err}");
     }

@@ -2,6 +2,18 @@
 //! margin (see the session notes for the measured values).
 
 use std::path::PathBuf;
+
+// Measured on f16-lateral at Ts = 0.01 s (this machine): peak |y − y_m| over t ≥ 1 s =
+// [1.644e-4, 4.662e-3] rad, RMS = [6.943e-5, 1.568e-3] rad, peak |u| = [1.82, 15.1] rad.
+// The bounds below leave a factor of about 2.5–3.
+const PEAK_BETA: f64 = 5e-4;
+const PEAK_PHI: f64 = 1.2e-2;
+const RMS_BETA: f64 = 2e-4;
+const RMS_PHI: f64 = 4e-3;
+// f16-flight-path (sinusoid of amplitude 0.05 rad, 0.03 s delay, noise): measured peak
+// |γ − γ_m| = 0.061 rad, peak |γ| = see summary. Bounded, but not yet tracking to the
+// precision of Fig. 3.5 (open item in the notes).
+const PEAK_GAMMA: f64 = 0.1;
 use std::process::Command;
 
 fn run(scenario: &str, extra: &[&str]) -> (serde_json::Value, PathBuf) {
@@ -67,7 +79,10 @@ fn f16_lateral_at_1ms_is_no_worse() {
     let p10 = arr(&v10, "peak_tracking_error");
     let p1 = arr(&v1, "peak_tracking_error");
     for j in 0..2 {
-        assert!(p1[j] <= p10[j] * 1.05, "Ts = 0.001: {p1:?} vs Ts = 0.01: {p10:?}");
+        assert!(
+            p1[j] <= p10[j] * 1.05,
+            "Ts = 0.001: {p1:?} vs Ts = 0.01: {p10:?}"
+        );
     }
 }
 

@@ -126,11 +126,11 @@ impl ModelSpec {
                 Ok(Model::Transfer(tm))
             }
             "tf" => {
-                let rows = self.tf.as_ref().map(Vec::as_slice).unwrap_or(&[]);
+                let rows = self.tf.as_deref().unwrap_or(&[]);
                 Ok(Model::Transfer(rational_matrix(table, rows)?))
             }
             _ => {
-                let diag = self.diag.as_ref().map(Vec::as_slice).unwrap_or(&[]);
+                let diag = self.diag.as_deref().unwrap_or(&[]);
                 let k = diag.len();
                 let rows: Vec<Vec<TfEntry>> = (0..k)
                     .map(|i| {
@@ -188,7 +188,11 @@ fn rational_matrix(table: &str, rows: &[Vec<TfEntry>]) -> Result<TransferMatrix,
         let mut r = Vec::with_capacity(cols);
         for (j, e) in row.iter().enumerate() {
             r.push(Rational::new(e.num.clone(), e.den.clone()).map_err(|err| {
-                LtiError::Invalid(format!("[{table}]: `tf` entry ({}, {}): {err}", i + 1, j + 1))
+                LtiError::Invalid(format!(
+                    "[{table}]: `tf` entry ({}, {}): {err}",
+                    i + 1,
+                    j + 1
+                ))
             })?);
         }
         out.push(r);

@@ -3,7 +3,9 @@
 //! reference (scripts/ch3_reference.py → tests/fixtures/ch3_reference.json).
 
 use l1sd_design::model::ModelSpec;
-use l1sd_design::sd_l1::{check, Bounds, Conditions, Desired, SdL1Problem, SqrtChoice, Structure, TsBounds};
+use l1sd_design::sd_l1::{
+    check, Bounds, Conditions, Desired, SdL1Problem, SqrtChoice, Structure, TsBounds,
+};
 use l1sd_lti::algebra::TransferMatrix;
 use l1sd_lti::rational::Rational;
 use l1sd_lti::{Mat, StateSpace};
@@ -23,15 +25,45 @@ fn zero() -> Rational {
 /// The F-16 lateral design of 3.4.1.
 pub fn f16_lateral() -> SdL1Problem {
     let plant = StateSpace::new_strictly_proper(
-        m(4, 4, &[-0.3320, 0.064, 0.0364, -0.9917, 0.0, 0.0, 1.0, 0.0393, -30.6490, 0.0, -3.6784, 0.6646, 8.5395, 0.0, -0.0254, -0.4764]),
-        m(4, 2, &[0.0, 0.0, 0.0, 0.0, -0.7331, 0.1315, -0.0319, -0.0620]),
+        m(
+            4,
+            4,
+            &[
+                -0.3320, 0.064, 0.0364, -0.9917, 0.0, 0.0, 1.0, 0.0393, -30.6490, 0.0, -3.6784,
+                0.6646, 8.5395, 0.0, -0.0254, -0.4764,
+            ],
+        ),
+        m(
+            4,
+            2,
+            &[0.0, 0.0, 0.0, 0.0, -0.7331, 0.1315, -0.0319, -0.0620],
+        ),
         m(2, 4, &[1.0, 0.0, 0.0, 0.0, 0.0, 1.0, 0.0, 0.0]),
     )
     .unwrap();
     let desired = StateSpace::new_strictly_proper(
-        m(4, 4, &[-4.0538, -4.5045, -0.8386, -2.0633, 1.2602, 1.1254, -2.0913, 1.0746, 2.7591, 4.2500, -1.4731, 1.3436, 3.1833, -1.6250, 6.5772, -3.3832]),
-        m(4, 2, &[-0.0021, 0.1053, -0.0402, 0.0347, 0.1562, -0.0134, -0.1722, -0.0174]),
-        m(2, 4, &[0.0234, 0.0894, 0.0908, 0.0597, -0.2073, 0.6566, -0.2254, -0.1419]),
+        m(
+            4,
+            4,
+            &[
+                -4.0538, -4.5045, -0.8386, -2.0633, 1.2602, 1.1254, -2.0913, 1.0746, 2.7591,
+                4.2500, -1.4731, 1.3436, 3.1833, -1.6250, 6.5772, -3.3832,
+            ],
+        ),
+        m(
+            4,
+            2,
+            &[
+                -0.0021, 0.1053, -0.0402, 0.0347, 0.1562, -0.0134, -0.1722, -0.0174,
+            ],
+        ),
+        m(
+            2,
+            4,
+            &[
+                0.0234, 0.0894, 0.0908, 0.0597, -0.2073, 0.6566, -0.2254, -0.1419,
+            ],
+        ),
     )
     .unwrap();
     let filter = TransferMatrix::from_rational_matrix(&[
@@ -61,12 +93,22 @@ pub fn f16_lateral() -> SdL1Problem {
 /// The F-16 flight-path design of 3.4.2 (bounds are not given in the text; only (3.20) is used).
 pub fn f16_flight_path() -> SdL1Problem {
     let plant = StateSpace::new_strictly_proper(
-        m(3, 3, &[-11.707, 0.0, -75.666, 0.0, 11.141, -79.908, 0.723, 0.907, -1.844]),
+        m(
+            3,
+            3,
+            &[
+                -11.707, 0.0, -75.666, 0.0, 11.141, -79.908, 0.723, 0.907, -1.844,
+            ],
+        ),
         m(3, 1, &[0.0, 0.0, 0.117]),
         m(1, 3, &[0.0, 0.0, 1.0]),
     )
     .unwrap();
-    let mtf = Rational::new(vec![-469.6, -1.384e4, -9.76e4], vec![2174.0, 7868.0, 4348.0, 579.8]).unwrap();
+    let mtf = Rational::new(
+        vec![-469.6, -1.384e4, -9.76e4],
+        vec![2174.0, 7868.0, 4348.0, 579.8],
+    )
+    .unwrap();
     let c = Rational::new(vec![83521.0], vec![1.0, 68.0, 1734.0, 19652.0, 83521.0]).unwrap();
     SdL1Problem {
         plant,
@@ -110,9 +152,17 @@ fn h1_is_stable_for_both_f16_designs() {
 fn flight_path_plant_pole_and_zero() {
     let pr = f16_flight_path();
     let p = pr.plant.poles().unwrap();
-    assert!(p.iter().any(|z| (z.re - 1.051).abs() < 1e-3 && z.im.abs() < 1e-9), "{p:?}");
+    assert!(
+        p.iter()
+            .any(|z| (z.re - 1.051).abs() < 1e-3 && z.im.abs() < 1e-9),
+        "{p:?}"
+    );
     let z = l1sd_lti::zeros::transmission_zeros(&pr.plant).unwrap();
-    assert!(z.iter().any(|z| (z.re - 11.141).abs() < 1e-3 && z.im.abs() < 1e-9), "{z:?}");
+    assert!(
+        z.iter()
+            .any(|z| (z.re - 11.141).abs() < 1e-3 && z.im.abs() < 1e-9),
+        "{z:?}"
+    );
 }
 
 #[test]
@@ -120,7 +170,14 @@ fn stiff_uav_norm_of_g_matches_exact_value() {
     // Section 4.4.1: plant (4.144), F_x = 0, M(s) of (4.146), C(s) = 15000/(s + 15000) (4.147);
     // ‖G‖_L1 = 1.8240e-2 in exact rational arithmetic (the text prints 1.819e-2).
     let plant = StateSpace::new_strictly_proper(
-        m(4, 4, &[-0.5961, 0.8011, -0.871, -9.791, -0.7454, -7.581, 15.72, -0.5272, 1.042, -7.427, -15.85, 0.0, 0.0, 0.0, 1.0, 0.0]),
+        m(
+            4,
+            4,
+            &[
+                -0.5961, 0.8011, -0.871, -9.791, -0.7454, -7.581, 15.72, -0.5272, 1.042, -7.427,
+                -15.85, 0.0, 0.0, 0.0, 1.0, 0.0,
+            ],
+        ),
         m(4, 1, &[0.4681, -2.711, -134.1, 0.0]),
         m(1, 4, &[0.0, 0.0, 0.0, 1.0]),
     )
@@ -145,7 +202,9 @@ fn stiff_uav_norm_of_g_matches_exact_value() {
     };
     let s = Structure::new(&pr).unwrap();
     let t = l1sd_design::sd_l1::transfer::Transfers::new(&pr, &s).unwrap();
-    let g = l1sd_design::sd_l1::conditions::l1_of(&t.g, "G").unwrap().unwrap();
+    let g = l1sd_design::sd_l1::conditions::l1_of(&t.g, "G")
+        .unwrap()
+        .unwrap();
     assert!((g / 1.8240e-2 - 1.0).abs() < 1e-3, "‖G‖ = {g}");
 }
 
@@ -167,8 +226,14 @@ fn gamma_0_vanishes_as_ts_goes_to_zero_lemma_3_1() {
         assert!(o1.is_finite() && o1 < 1e9, "Ω1 = {o1} at Ts = {ts}");
     }
     // Roughly linear in Ts for small Ts.
-    let b9 = TsBounds::new(&s, &c, &pr.bounds, 1e-9).unwrap().gamma_0.unwrap();
-    let b12 = TsBounds::new(&s, &c, &pr.bounds, 1e-12).unwrap().gamma_0.unwrap();
+    let b9 = TsBounds::new(&s, &c, &pr.bounds, 1e-9)
+        .unwrap()
+        .gamma_0
+        .unwrap();
+    let b12 = TsBounds::new(&s, &c, &pr.bounds, 1e-12)
+        .unwrap()
+        .gamma_0
+        .unwrap();
     assert!(b12 < b9 * 1e-2, "γ0(1e-12) = {b12}, γ0(1e-9) = {b9}");
 }
 
@@ -184,8 +249,18 @@ fn check_report_has_paper_structure() {
     assert!((r.rho_2.unwrap() - r.norms.h2_kg.unwrap() * 0.25).abs() < 1e-12);
     let json = serde_json::to_value(&r).unwrap();
     for k in [
-        "h1_stable", "c_minv_proper", "norm_g_l1", "rho_1", "rho_2", "l1_condition_rhs",
-        "l1_condition_holds", "gamma_0", "omega_1", "omega_2", "rho_ur", "conditions_3_37_hold",
+        "h1_stable",
+        "c_minv_proper",
+        "norm_g_l1",
+        "rho_1",
+        "rho_2",
+        "l1_condition_rhs",
+        "l1_condition_holds",
+        "gamma_0",
+        "omega_1",
+        "omega_2",
+        "rho_ur",
+        "conditions_3_37_hold",
     ] {
         assert!(json.get(k).is_some(), "missing JSON field {k}");
     }
@@ -198,7 +273,9 @@ fn bad_designs_are_errors_naming_the_field() {
     if let Desired::StateSpace(ref d) = pr.desired {
         let mut a = d.a().clone();
         a[(0, 0)] = 40.0;
-        pr.desired = Desired::StateSpace(StateSpace::new_strictly_proper(a, d.b().clone(), d.c().clone()).unwrap());
+        pr.desired = Desired::StateSpace(
+            StateSpace::new_strictly_proper(a, d.b().clone(), d.c().clone()).unwrap(),
+        );
     }
     let e = Structure::new(&pr).unwrap_err().to_string();
     assert!(e.contains("[desired]") && e.contains("Hurwitz"), "{e}");
@@ -207,7 +284,9 @@ fn bad_designs_are_errors_naming_the_field() {
     if let Desired::StateSpace(ref d) = pr.desired {
         let mut b = d.b().clone();
         b.column_mut(1).copy_from(&(d.b().column(0) * 2.0));
-        pr.desired = Desired::StateSpace(StateSpace::new_strictly_proper(d.a().clone(), b, d.c().clone()).unwrap());
+        pr.desired = Desired::StateSpace(
+            StateSpace::new_strictly_proper(d.a().clone(), b, d.c().clone()).unwrap(),
+        );
     }
     let e = Structure::new(&pr).unwrap_err().to_string();
     assert!(e.contains("[desired]"), "{e}");
@@ -224,7 +303,10 @@ fn bad_designs_are_errors_naming_the_field() {
     // Bad bounds.
     let mut pr = f16_lateral();
     pr.bounds.rho_r = 0.1;
-    assert!(Structure::new(&pr).unwrap_err().to_string().contains("rho_r"));
+    assert!(Structure::new(&pr)
+        .unwrap_err()
+        .to_string()
+        .contains("rho_r"));
 }
 
 #[test]
@@ -235,7 +317,9 @@ fn model_spec_round_trip() {
     let bad: ModelSpec = toml::from_str("a = [[1.0, 2.0]]\nb = [[1.0]]\nc = [[1.0]]").unwrap();
     assert!(bad.to_state_space("plant").is_err());
     let both: ModelSpec = toml::from_str("num = [1.0]\nden = [1.0, 1.0]\na = [[1.0]]").unwrap();
-    assert!(both.to_model("plant").unwrap_err().to_string().contains("only one"));
+    assert!(both
+        .to_model("plant")
+        .unwrap_err()
+        .to_string()
+        .contains("only one"));
 }
-
-

@@ -18,7 +18,11 @@ fn f16_lateral() -> StateSpace {
                 0.6646, 8.5395, 0.0, -0.0254, -0.4764,
             ],
         ),
-        Mat::from_row_slice(4, 2, &[0.0, 0.0, 0.0, 0.0, -0.7331, 0.1315, -0.0319, -0.0620]),
+        Mat::from_row_slice(
+            4,
+            2,
+            &[0.0, 0.0, 0.0, 0.0, -0.7331, 0.1315, -0.0319, -0.0620],
+        ),
         Mat::from_row_slice(2, 4, &[1.0, 0.0, 0.0, 0.0, 0.0, 1.0, 0.0, 0.0]),
     )
     .expect("valid model")
@@ -45,7 +49,10 @@ pub fn random_10x3() -> StateSpace {
 }
 
 fn benches(c: &mut Criterion) {
-    let systems = [("f16_lateral", f16_lateral()), ("random_10x3x3", random_10x3())];
+    let systems = [
+        ("f16_lateral", f16_lateral()),
+        ("random_10x3x3", random_10x3()),
+    ];
     for (name, sys) in &systems {
         c.bench_function(&format!("zoh/{name}"), |b| {
             b.iter(|| zoh(black_box(sys), 0.01).expect("zoh"))

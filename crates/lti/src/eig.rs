@@ -132,7 +132,9 @@ mod tests {
     #[test]
     fn generalized_eigenvalues_small_and_infinite() {
         // 1×1 pencils (faer's eigenvector path used to panic on these).
-        let g = generalized_eigenvalues(&Mat::from_element(1, 1, 3.0), &Mat::from_element(1, 1, 2.0)).unwrap();
+        let g =
+            generalized_eigenvalues(&Mat::from_element(1, 1, 3.0), &Mat::from_element(1, 1, 2.0))
+                .unwrap();
         assert!((g[0].finite(1e-12).unwrap() - Complex64::new(1.5, 0.0)).norm() < 1e-15);
         let g = generalized_eigenvalues(&Mat::from_element(1, 1, 3.0), &Mat::zeros(1, 1)).unwrap();
         assert!(g[0].finite(1e-12).is_none());

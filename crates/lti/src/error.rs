@@ -71,7 +71,11 @@ pub enum LtiError {
 
 impl LtiError {
     /// Shorthand for a [`LtiError::Dimension`] error.
-    pub fn dim(what: impl Into<String>, expected: impl Into<String>, got: impl Into<String>) -> Self {
+    pub fn dim(
+        what: impl Into<String>,
+        expected: impl Into<String>,
+        got: impl Into<String>,
+    ) -> Self {
         LtiError::Dimension {
             what: what.into(),
             expected: expected.into(),

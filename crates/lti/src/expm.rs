@@ -109,7 +109,9 @@ mod tests {
     fn diag_case() -> (Mat, Mat, [f64; 3]) {
         let v = Mat::from_row_slice(3, 3, &[1.0, 0.2, 0.0, 0.1, 1.0, 0.3, 0.0, -0.2, 1.0]);
         let lam = [-0.2, -3.0, -15000.0];
-        let a = &v * Mat::from_diagonal(&nalgebra::DVector::from_row_slice(&lam)) * v.clone().try_inverse().unwrap();
+        let a = &v
+            * Mat::from_diagonal(&nalgebra::DVector::from_row_slice(&lam))
+            * v.clone().try_inverse().unwrap();
         (a, v, lam)
     }
 
@@ -129,11 +131,27 @@ mod tests {
             let g = nalgebra::DVector::from_iterator(3, lam.iter().map(|l| (l * t).exp_m1() / l));
             let phi_ref = &v * Mat::from_diagonal(&e) * &vi;
             let gam_ref = &v * Mat::from_diagonal(&g) * &vi * &b;
-            assert!(rel(&phi, &phi_ref) < 1e-10, "Φ at T = {t}: {}", rel(&phi, &phi_ref));
-            assert!(rel(&gam, &gam_ref) < 1e-10, "Γ at T = {t}: {}", rel(&gam, &gam_ref));
+            assert!(
+                rel(&phi, &phi_ref) < 1e-10,
+                "Φ at T = {t}: {}",
+                rel(&phi, &phi_ref)
+            );
+            assert!(
+                rel(&gam, &gam_ref) < 1e-10,
+                "Γ at T = {t}: {}",
+                rel(&gam, &gam_ref)
+            );
             let em1 = expm_minus_identity(&a, t).unwrap();
-            let em1_ref = &v * Mat::from_diagonal(&nalgebra::DVector::from_iterator(3, lam.iter().map(|l| (l * t).exp_m1()))) * &vi;
-            assert!(rel(&em1, &em1_ref) < 1e-10, "e^AT − I at T = {t}: {}", rel(&em1, &em1_ref));
+            let em1_ref =
+                &v * Mat::from_diagonal(&nalgebra::DVector::from_iterator(
+                    3,
+                    lam.iter().map(|l| (l * t).exp_m1()),
+                )) * &vi;
+            assert!(
+                rel(&em1, &em1_ref) < 1e-10,
+                "e^AT − I at T = {t}: {}",
+                rel(&em1, &em1_ref)
+            );
         }
     }
 

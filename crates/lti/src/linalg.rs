@@ -168,7 +168,8 @@ pub fn solve(what: &str, a: &Mat, b: &Mat) -> Result<Mat> {
         return Err(LtiError::Singular { what: what.into() });
     }
     let lu = a.clone().lu();
-    lu.solve(b).ok_or_else(|| LtiError::Singular { what: what.into() })
+    lu.solve(b)
+        .ok_or_else(|| LtiError::Singular { what: what.into() })
 }
 
 /// Inverse of a square matrix, failing with [`LtiError::Singular`] as [`solve`] does.

@@ -36,7 +36,11 @@ pub fn lsim_zoh(sys: &StateSpace, u: &Mat, ts: f64, x0: Option<&Vector>) -> Resu
     let mut x = match x0 {
         Some(v) => {
             if v.len() != n {
-                return Err(LtiError::dim("x0", format!("{n} entries"), format!("{}", v.len())));
+                return Err(LtiError::dim(
+                    "x0",
+                    format!("{n} entries"),
+                    format!("{}", v.len()),
+                ));
             }
             if v.iter().any(|e| !e.is_finite()) {
                 return Err(LtiError::NonFinite { what: "x0".into() });

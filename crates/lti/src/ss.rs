@@ -102,7 +102,13 @@ impl StateSpace {
     /// A static gain y = D u (n = 0).
     pub fn static_gain(d: Mat, domain: Domain) -> Result<Self> {
         let (p, m) = (d.nrows(), d.ncols());
-        Self::with_domain(Mat::zeros(0, 0), Mat::zeros(0, m), Mat::zeros(p, 0), d, domain)
+        Self::with_domain(
+            Mat::zeros(0, 0),
+            Mat::zeros(0, m),
+            Mat::zeros(p, 0),
+            d,
+            domain,
+        )
     }
 
     /// Builds from row-major nested vectors (as read from a model file).

@@ -9,6 +9,8 @@
 //!
 //! Every test collects all failing comparisons (system name, quantity, both values) and panics
 //! once at the end with the full list.
+// `!(err <= tol)` is deliberate: a NaN must fail the comparison.
+#![allow(clippy::neg_cmp_op_on_partial_ord)]
 
 use l1sd_lti::{discretize, Complex64, Domain, Mat, StateSpace};
 use serde_json::Value;
@@ -551,7 +553,14 @@ fn transmission_zeros_match_ab08nd() {
     for rec in systems() {
         let sys = system(rec);
         match transmission_zeros(&sys) {
-            Ok(z) => cmp_complex(&mut f, name(rec), "zeros", &z, &cplx_list(&rec["zeros"]), tol(rec, "zeros")),
+            Ok(z) => cmp_complex(
+                &mut f,
+                name(rec),
+                "zeros",
+                &z,
+                &cplx_list(&rec["zeros"]),
+                tol(rec, "zeros"),
+            ),
             Err(e) => f.push(format!("{}: transmission_zeros failed: {e}", name(rec))),
         }
     }
@@ -570,14 +579,24 @@ fn transmission_zeros_match_ab08nd() {
         if name(rec) == "stiff_siso_4" && ts == 1.0 {
             let want: Vec<Complex64> = want.iter().copied().filter(|w| w.norm() > 1e-12).collect();
             if let Ok(z) = transmission_zeros(&d) {
-                cmp_complex(&mut f, name(rec), "ZOH(Ts=1) zeros (minus the cancelled z = 0)", &z, &want, tol(rec, "zoh_zeros"));
+                cmp_complex(
+                    &mut f,
+                    name(rec),
+                    "ZOH(Ts=1) zeros (minus the cancelled z = 0)",
+                    &z,
+                    &want,
+                    tol(rec, "zoh_zeros"),
+                );
             }
             continue;
         }
         if name(rec) == "f16_lateral" && ts == 1e-7 {
             let z = transmission_zeros(&d).expect("zeros");
             if !(z.len() == 2 && z.iter().all(|w| (w + 1.0).norm() < 1e-6)) {
-                f.push(format!("f16_lateral: ZOH(Ts=1e-7) zeros must be two sampling zeros near −1, got {}", fmt_c(&z)));
+                f.push(format!(
+                    "f16_lateral: ZOH(Ts=1e-7) zeros must be two sampling zeros near −1, got {}",
+                    fmt_c(&z)
+                ));
             }
             continue;
         }
@@ -608,15 +627,23 @@ fn h2_norm_matches_control_norm() {
         if is_continuous(rec) && d_nonzero {
             // Contract: continuous-time H2 needs D = 0, otherwise LtiError::Invalid.
             if let Ok(v) = h2_norm(&sys) {
-                f.push(format!("{}: h2_norm accepted continuous D != 0 (gave {v})", name(rec)));
+                f.push(format!(
+                    "{}: h2_norm accepted continuous D != 0 (gave {v})",
+                    name(rec)
+                ));
             }
             continue;
         }
-        let Some(want) = rec["h2"].as_f64() else { continue };
+        let Some(want) = rec["h2"].as_f64() else {
+            continue;
+        };
         let _ = n;
         match h2_norm(&sys) {
             Ok(v) => cmp_scalar(&mut f, name(rec), "H2 norm", v, want, tol(rec, "h2"), 1e-14),
-            Err(e) => f.push(format!("{}: h2_norm failed: {e} (reference {want:.17e})", name(rec))),
+            Err(e) => f.push(format!(
+                "{}: h2_norm failed: {e} (reference {want:.17e})",
+                name(rec)
+            )),
         }
     }
     f.check("H2");
@@ -628,7 +655,9 @@ fn hinf_norm_matches_ab13dd() {
     use l1sd_lti::norms::hinf::hinf_norm;
     let mut f = Failures::default();
     for rec in systems() {
-        let Some(want) = rec["hinf"]["value"].as_f64() else { continue };
+        let Some(want) = rec["hinf"]["value"].as_f64() else {
+            continue;
+        };
         let sys = system(rec);
         let t = tol(rec, "hinf");
         match hinf_norm(&sys) {
@@ -650,11 +679,16 @@ fn hinf_norm_matches_ab13dd() {
                                 ));
                             }
                         }
-                        Err(e) => f.push(format!("{}: eval at Hinf peak {w} failed: {e}", name(rec))),
+                        Err(e) => {
+                            f.push(format!("{}: eval at Hinf peak {w} failed: {e}", name(rec)))
+                        }
                     }
                 }
             }
-            Err(e) => f.push(format!("{}: hinf_norm failed: {e} (reference {want:.17e})", name(rec))),
+            Err(e) => f.push(format!(
+                "{}: hinf_norm failed: {e} (reference {want:.17e})",
+                name(rec)
+            )),
         }
     }
     f.check("Hinf");
@@ -666,7 +700,9 @@ fn hankel_singular_values_match_hsvd() {
     use l1sd_lti::balance::hankel_singular_values;
     let mut f = Failures::default();
     for rec in systems() {
-        let Some(want) = rec["hsv"].as_array() else { continue };
+        let Some(want) = rec["hsv"].as_array() else {
+            continue;
+        };
         let want: Vec<f64> = want.iter().map(|v| v.as_f64().unwrap()).collect();
         let sys = system(rec);
         let t = tol(rec, "hsv");
@@ -674,9 +710,15 @@ fn hankel_singular_values_match_hsvd() {
             Ok(got) => {
                 let scale = want.first().copied().unwrap_or(0.0);
                 let ok = got.len() == want.len()
-                    && got.iter().zip(&want).all(|(g, w)| (g - w).abs() <= t * scale + 1e-300);
+                    && got
+                        .iter()
+                        .zip(&want)
+                        .all(|(g, w)| (g - w).abs() <= t * scale + 1e-300);
                 if !ok {
-                    f.push(format!("{}: HSV (tol {t:.1e} x {scale:.3e})\n  got  {got:?}\n  want {want:?}", name(rec)));
+                    f.push(format!(
+                        "{}: HSV (tol {t:.1e} x {scale:.3e})\n  got  {got:?}\n  want {want:?}",
+                        name(rec)
+                    ));
                 }
             }
             Err(e) => f.push(format!("{}: hankel_singular_values failed: {e}", name(rec))),
@@ -692,36 +734,76 @@ fn l1_norm_matches_impulse_integration() {
     let mut f = Failures::default();
     let mut cases = 0;
     for rec in systems() {
-        let Some(l1) = rec.get("l1").filter(|v| !v.is_null()) else { continue };
+        let Some(l1) = rec.get("l1").filter(|v| !v.is_null()) else {
+            continue;
+        };
         let sys = system(rec);
         let want = l1["value"].as_f64().unwrap();
         let acc = l1["abs_error_estimate"].as_f64().unwrap();
-        let t = if is_continuous(rec) { tol(rec, "l1") } else { tol(rec, "l1_discrete") };
+        let t = if is_continuous(rec) {
+            tol(rec, "l1")
+        } else {
+            tol(rec, "l1_discrete")
+        };
         match l1_norm(&sys) {
             Ok(v) => cmp_scalar(&mut f, name(rec), "L1 norm", v, want, t, acc + 1e-14),
-            Err(e) => f.push(format!("{}: l1_norm failed: {e} (reference {want:.17e})", name(rec))),
+            Err(e) => f.push(format!(
+                "{}: l1_norm failed: {e} (reference {want:.17e})",
+                name(rec)
+            )),
         }
-        let rows: Vec<f64> = l1["rows"].as_array().unwrap().iter().map(|v| v.as_f64().unwrap()).collect();
+        let rows: Vec<f64> = l1["rows"]
+            .as_array()
+            .unwrap()
+            .iter()
+            .map(|v| v.as_f64().unwrap())
+            .collect();
         match l1_norm_rows(&sys) {
             Ok(r) if r.len() == rows.len() => {
                 for (i, (g, w)) in r.iter().zip(&rows).enumerate() {
-                    cmp_scalar(&mut f, name(rec), &format!("L1 row {i}"), *g, *w, t, acc + 1e-14);
+                    cmp_scalar(
+                        &mut f,
+                        name(rec),
+                        &format!("L1 row {i}"),
+                        *g,
+                        *w,
+                        t,
+                        acc + 1e-14,
+                    );
                 }
             }
-            Ok(r) => f.push(format!("{}: l1_norm_rows gave {} rows, reference {}", name(rec), r.len(), rows.len())),
+            Ok(r) => f.push(format!(
+                "{}: l1_norm_rows gave {} rows, reference {}",
+                name(rec),
+                r.len(),
+                rows.len()
+            )),
             Err(e) => f.push(format!("{}: l1_norm_rows failed: {e}", name(rec))),
         }
         cases += 1;
     }
     // Discrete l1 norms of the reference ZOH models (where the reference sum was feasible).
     for (rec, e, ts) in discretizations() {
-        let Some(l1) = e["zoh"].get("l1").filter(|v| !v.is_null()) else { continue };
+        let Some(l1) = e["zoh"].get("l1").filter(|v| !v.is_null()) else {
+            continue;
+        };
         let (n, m, _) = dims(rec);
         let d = disc_system(&e["zoh"], n, m, ts);
         let want = l1["value"].as_f64().unwrap();
         match l1_norm(&d) {
-            Ok(v) => cmp_scalar(&mut f, name(rec), &format!("ZOH(Ts={ts:e}) l1 norm"), v, want, tol(rec, "l1_discrete") + 2e-9, 1e-14),
-            Err(err) => f.push(format!("{}: ZOH(Ts={ts:e}) l1_norm failed: {err}", name(rec))),
+            Ok(v) => cmp_scalar(
+                &mut f,
+                name(rec),
+                &format!("ZOH(Ts={ts:e}) l1 norm"),
+                v,
+                want,
+                tol(rec, "l1_discrete") + 2e-9,
+                1e-14,
+            ),
+            Err(err) => f.push(format!(
+                "{}: ZOH(Ts={ts:e}) l1_norm failed: {err}",
+                name(rec)
+            )),
         }
         cases += 1;
     }
@@ -735,7 +817,9 @@ fn l1_error_bound_covers_reference() {
     use l1sd_lti::norms::l1::l1_norm_with_error;
     let mut f = Failures::default();
     for rec in systems().iter().filter(|r| is_continuous(r)) {
-        let Some(l1) = rec.get("l1").filter(|v| !v.is_null()) else { continue };
+        let Some(l1) = rec.get("l1").filter(|v| !v.is_null()) else {
+            continue;
+        };
         let sys = system(rec);
         let want = l1["value"].as_f64().unwrap();
         let acc = l1["abs_error_estimate"].as_f64().unwrap();
@@ -751,7 +835,11 @@ fn l1_error_bound_covers_reference() {
                     ));
                 }
                 if !(est.error_bound <= 1e-8 * want.max(1e-300) * 10.0 + 1e-14) {
-                    f.push(format!("{}: L1 error bound {:.3e} exceeds 10 x requested rtol 1e-8 x {want:.3e}", name(rec), est.error_bound));
+                    f.push(format!(
+                        "{}: L1 error bound {:.3e} exceeds 10 x requested rtol 1e-8 x {want:.3e}",
+                        name(rec),
+                        est.error_bound
+                    ));
                 }
             }
             Err(e) => f.push(format!("{}: l1_norm_with_error failed: {e}", name(rec))),

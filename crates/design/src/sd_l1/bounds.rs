@@ -89,7 +89,11 @@ fn sym_eig_range(m: &Mat) -> (f64, f64) {
     let s = (m + m.transpose()) * 0.5;
     let e = s.symmetric_eigen();
     let lo = e.eigenvalues.iter().copied().fold(f64::INFINITY, f64::min);
-    let hi = e.eigenvalues.iter().copied().fold(f64::NEG_INFINITY, f64::max);
+    let hi = e
+        .eigenvalues
+        .iter()
+        .copied()
+        .fold(f64::NEG_INFINITY, f64::max);
     (lo, hi)
 }
 
@@ -219,23 +223,19 @@ impl TsBounds {
         // Ψ (3.29): ‖H5 C_m (sI − A_m)⁻¹ (e^{A_m Ts} − I)‖.
         let em1 = expm_minus_identity(am, ts).step("e^{A_m Ts} − I")?;
         let ps = &c.psi_system;
-        let psi = match StateSpace::new(
-            ps.a().clone(),
-            ps.b() * &em1,
-            ps.c().clone(),
-            ps.d() * &em1,
-        )
-        .and_then(|sys| l1_norm(&sys))
-        {
-            Ok(v) => Some(v),
-            Err(l1sd_lti::LtiError::Unstable { .. }) => None,
-            Err(e) => {
-                return Err(DesignError::Lti {
-                    step: "Ψ (3.29)".into(),
-                    source: e,
-                })
-            }
-        };
+        let psi =
+            match StateSpace::new(ps.a().clone(), ps.b() * &em1, ps.c().clone(), ps.d() * &em1)
+                .and_then(|sys| l1_norm(&sys))
+            {
+                Ok(v) => Some(v),
+                Err(l1sd_lti::LtiError::Unstable { .. }) => None,
+                Err(e) => {
+                    return Err(DesignError::Lti {
+                        step: "Ψ (3.29)".into(),
+                        source: e,
+                    })
+                }
+            };
         let n = &c.norms;
         let l = c.l_rho_r;
         let gpu = match (gamma_fn, psi) {
@@ -310,11 +310,7 @@ impl TsBounds {
     }
 
     /// Convenience: the bounds of a complete design.
-    pub fn of_design(
-        d: &SdL1Design,
-        c: &Conditions,
-        bounds: &Bounds,
-    ) -> Result<Self, DesignError> {
+    pub fn of_design(d: &SdL1Design, c: &Conditions, bounds: &Bounds) -> Result<Self, DesignError> {
         Self::new(&d.structure, c, bounds, d.ts)
     }
 }

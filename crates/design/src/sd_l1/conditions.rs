@@ -121,16 +121,16 @@ impl Conditions {
         let s_resolvent = TransferMatrix::from_ss(
             &StateSpace::new(acl.clone(), Mat::identity(n, n), acl, Mat::identity(n, n))
                 .step("s(sI − A_p + B_pF)⁻¹")?,
-        ).step("state space → transfer matrix")?;
+        )
+        .step("state space → transfer matrix")?;
         // s H5 H_in = H5 (s H_in) and s H1 M⁻¹ H_in = H1 M⁻¹ (s H_in), with s H_in exact.
         let h5_s_hin = t.h5.mul(&t.s_h_in).step("s H5 H_in")?;
         let rho1_tm = s_resolvent
             .sub(&h5_s_hin)
             .step("s(sI − A_p + B_pF)⁻¹ − sH5 H_in (3.23)")?;
-        let s_h1_minv_hin = t
-            .h1
-            .mul(&t.minv_times(&t.s_h_in, "M⁻¹ s H_in")?)
-            .step("s H1 M⁻¹ H_in")?;
+        let s_h1_minv_hin =
+            t.h1.mul(&t.minv_times(&t.s_h_in, "M⁻¹ s H_in")?)
+                .step("s H1 M⁻¹ H_in")?;
         let s_c_h1_minv_hin = t.c.mul(&s_h1_minv_hin).step("s C H1 M⁻¹ H_in")?;
         let xo = StateSpace::new_strictly_proper(
             s.o.a().clone(),
@@ -168,8 +168,8 @@ impl Conditions {
             (Some(r1), Some(r2)) => Some((b.rho_r - r1 - r2) / (l_rho_r * b.rho_r + b.l_0)),
             _ => None,
         };
-        let l1_condition_holds = h1_stable
-            && matches!((norms.g, l1_condition_rhs), (Some(g), Some(rhs)) if g < rhs);
+        let l1_condition_holds =
+            h1_stable && matches!((norms.g, l1_condition_rhs), (Some(g), Some(rhs)) if g < rhs);
         let w = l_rho_r * b.rho_r + b.l_0;
         let rho_delta = match (norms.h3, norms.h4_kg, norms.s_h1_minv_hin) {
             (Some(a), Some(bb), Some(c)) => Some(a * w + bb * b.m_r + c * b.rho_0),

@@ -79,7 +79,9 @@ fn desired_realization(pr: &SdL1Problem) -> Result<StateSpace, DesignError> {
         Desired::Transfer(t) => {
             let s = t.to_state_space().step("[desired]: realization of M(s)")?;
             if s.is_stable().step("[desired]")? {
-                balanced_realization(&s).step("[desired]: balanced realization")?.0
+                balanced_realization(&s)
+                    .step("[desired]: balanced realization")?
+                    .0
             } else {
                 s
             }
@@ -167,7 +169,10 @@ impl Structure {
         let am_inv_bm = l1sd_lti::linalg::solve("A_m", &am, &bm).step("[desired]: A_m⁻¹B_m")?;
         let dc = &cm * am_inv_bm;
         let k_g = -inverse("C_m A_m⁻¹ B_m", &dc).map_err(|_| {
-            DesignError::invalid("[desired]", "M(0) = −C_m A_m⁻¹ B_m is singular: K_g undefined")
+            DesignError::invalid(
+                "[desired]",
+                "M(0) = −C_m A_m⁻¹ B_m is singular: K_g undefined",
+            )
         })?;
         let cm_pinv = pinv(&cm, None).step("C_m†")?;
         // O(s) = C(s) M⁻¹(s) C_m (sI − A_m)⁻¹ (3.7), proper by (3.21).
@@ -203,8 +208,11 @@ impl Structure {
                         "C(s)M⁻¹(s) is improper, violating (3.21): the relative degree of C(s) must be at least that of M(s)",
                     ));
                 }
-                TransferMatrix::from_ss(&crate::sd_l1::transfer::as_state_space(&c_minv, "C(s)M⁻¹(s)")?)
-                    .step("C(s)M⁻¹(s)")?
+                TransferMatrix::from_ss(&crate::sd_l1::transfer::as_state_space(
+                    &c_minv,
+                    "C(s)M⁻¹(s)",
+                )?)
+                .step("C(s)M⁻¹(s)")?
             }
         };
         let xm = StateSpace::new_strictly_proper(am.clone(), Mat::identity(nm, nm), cm.clone())
@@ -214,11 +222,16 @@ impl Structure {
             .step("O(s) (3.7)")?;
         let o_min = crate::sd_l1::transfer::as_state_space(&o_tm, "O(s) (3.7)")?;
         let o = if o_min.order() > 0 && o_min.is_stable().step("O(s)")? {
-            balanced_realization(&o_min).step("O(s): balanced realization")?.0
+            balanced_realization(&o_min)
+                .step("O(s): balanced realization")?
+                .0
         } else {
             o_min
         };
-        if o.d().iter().any(|x| x.abs() > 1e-12 * (1.0 + l1sd_lti::linalg::norm_inf(o.c()))) {
+        if o.d()
+            .iter()
+            .any(|x| x.abs() > 1e-12 * (1.0 + l1sd_lti::linalg::norm_inf(o.c())))
+        {
             return Err(DesignError::invalid(
                 "[filter]",
                 "O(s) (3.7) must be strictly proper (C(s) strictly proper)",
@@ -252,7 +265,10 @@ impl Structure {
             SqrtChoice::Symmetric => {
                 let e = p.clone().symmetric_eigen();
                 if e.eigenvalues.iter().any(|&l| l <= 0.0) {
-                    return Err(DesignError::invalid("controller.q", "P is not positive definite"));
+                    return Err(DesignError::invalid(
+                        "controller.q",
+                        "P is not positive definite",
+                    ));
                 }
                 let s = Mat::from_diagonal(&e.eigenvalues.map(f64::sqrt));
                 &e.eigenvectors * s * e.eigenvectors.transpose()

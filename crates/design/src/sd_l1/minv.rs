@@ -109,17 +109,15 @@ impl MInverse {
 /// (A − B D⁻¹ C, B D⁻¹, −D⁻¹ C, D⁻¹) — exact, no improper intermediate.
 pub fn ss_inverse(x: &StateSpace, what: &str) -> Result<StateSpace, DesignError> {
     let di = inverse(what, x.d()).step(what)?;
-    StateSpace::new(
-        x.a() - x.b() * &di * x.c(),
-        x.b() * &di,
-        -(&di * x.c()),
-        di,
-    )
-    .step(what)
+    StateSpace::new(x.a() - x.b() * &di * x.c(), x.b() * &di, -(&di * x.c()), di).step(what)
 }
 
 /// Series connection `second · first` (first acts first).
-pub fn series(first: &StateSpace, second: &StateSpace, what: &str) -> Result<StateSpace, DesignError> {
+pub fn series(
+    first: &StateSpace,
+    second: &StateSpace,
+    what: &str,
+) -> Result<StateSpace, DesignError> {
     use l1sd_lti::linalg::{block2, hcat, vcat};
     let (n1, n2) = (first.order(), second.order());
     let a = block2(
@@ -164,12 +162,7 @@ pub fn g_closed_loop(
     let qsys = series(c_minv, &ss_inverse(&i_minus_c, "(I − C(s))⁻¹")?, "Q(s)")?;
     let qsys = l1sd_lti::staircase::minreal(&qsys, None).step("Q(s)")?;
     let (aq, bq, cq, dq) = (qsys.a(), qsys.b(), qsys.c(), qsys.d());
-    let a = block2(
-        &(acl - bp * dq * cp),
-        &(-(bp * cq)),
-        &(bq * cp),
-        aq,
-    );
+    let a = block2(&(acl - bp * dq * cp), &(-(bp * cq)), &(bq * cp), aq);
     let b = vcat(bp, &Mat::zeros(aq.nrows(), q));
     let c = hcat(&Mat::identity(n, n), &Mat::zeros(n, aq.nrows()));
     StateSpace::new_strictly_proper(a, b, c).step("G(s) (3.15)")

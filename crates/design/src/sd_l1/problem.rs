@@ -58,7 +58,10 @@ impl Bounds {
         ];
         for (f, v) in pos {
             if !(v.is_finite() && v > 0.0) {
-                return Err(DesignError::invalid(f, format!("must be positive, got {v}")));
+                return Err(DesignError::invalid(
+                    f,
+                    format!("must be positive, got {v}"),
+                ));
             }
         }
         for (f, v) in [("bounds.l_0", self.l_0), ("bounds.k_delta", self.k_delta)] {
@@ -72,7 +75,10 @@ impl Bounds {
         if self.rho_r <= self.rho_0 {
             return Err(DesignError::invalid(
                 "bounds.rho_r",
-                format!("must exceed rho_0 = {} (3.22), got {}", self.rho_0, self.rho_r),
+                format!(
+                    "must exceed rho_0 = {} (3.22), got {}",
+                    self.rho_0, self.rho_r
+                ),
             ));
         }
         Ok(())
@@ -130,7 +136,10 @@ impl SdL1Problem {
             ));
         }
         if self.f.iter().any(|x| !x.is_finite()) {
-            return Err(DesignError::invalid("controller.f", "entries must be finite"));
+            return Err(DesignError::invalid(
+                "controller.f",
+                "entries must be finite",
+            ));
         }
         Ok((n, q))
     }

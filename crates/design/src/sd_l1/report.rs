@@ -92,7 +92,11 @@ impl CheckReport {
         let bd = pr.bounds;
         let mut v = Vec::new();
         if !c.h1_stable {
-            let m = c.h1_poles.iter().map(|p| p.re).fold(f64::NEG_INFINITY, f64::max);
+            let m = c
+                .h1_poles
+                .iter()
+                .map(|p| p.re)
+                .fold(f64::NEG_INFINITY, f64::max);
             v.push(Violation {
                 equation: "(3.20)".into(),
                 lhs: Some(m),
@@ -173,7 +177,10 @@ pub fn fmt(x: Option<f64>) -> String {
 }
 
 /// Runs the whole verification of Chapter 3 at sampling time `ts`.
-pub fn check(pr: &SdL1Problem, ts: f64) -> Result<(Structure, Conditions, CheckReport), DesignError> {
+pub fn check(
+    pr: &SdL1Problem,
+    ts: f64,
+) -> Result<(Structure, Conditions, CheckReport), DesignError> {
     let s = Structure::new(pr)?;
     let c = Conditions::new(pr, &s)?;
     let b = TsBounds::new(&s, &c, &pr.bounds, ts)?;

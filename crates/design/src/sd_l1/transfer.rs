@@ -49,11 +49,7 @@ pub struct Transfers {
 /// is a rounding residue, and dropping it gives an exact strictly proper realization. This keeps
 /// s H5 H_in, s H1 M⁻¹ H_in and s C H1 M⁻¹ H_in of (3.23), (3.29) free of the near-cancelling
 /// polynomial parts that forming s·H_in numerically would leave (Remark 3.1).
-pub fn s_times_h_in(
-    acl: &Mat,
-    cp: &Mat,
-    s: &Structure,
-) -> Result<TransferMatrix, DesignError> {
+pub fn s_times_h_in(acl: &Mat, cp: &Mat, s: &Structure) -> Result<TransferMatrix, DesignError> {
     let n = acl.nrows();
     let nm = s.nm();
     let k = &s.cm_pinv * cp;
@@ -77,7 +73,7 @@ pub fn s_times_h_in(
 /// and removes exact cancellations early).
 pub fn compact(t: TransferMatrix, what: &str) -> Result<TransferMatrix, DesignError> {
     let ss = as_state_space(&t, what)?;
-    Ok(TransferMatrix::from_ss(&ss).step("state space → transfer matrix")?)
+    TransferMatrix::from_ss(&ss).step("state space → transfer matrix")
 }
 
 /// A proper transfer matrix as a minimal state space. When the descriptor has E = I (an
@@ -107,11 +103,13 @@ impl Transfers {
         let h0 = TransferMatrix::from_ss(
             &StateSpace::new_strictly_proper(acl.clone(), plant.b().clone(), Mat::identity(n, n))
                 .step("H0(s)")?,
-        ).step("state space → transfer matrix")?;
+        )
+        .step("state space → transfer matrix")?;
         let p = TransferMatrix::from_ss(
             &StateSpace::new_strictly_proper(acl.clone(), plant.b().clone(), plant.c().clone())
                 .step("P(s)")?,
-        ).step("state space → transfer matrix")?;
+        )
+        .step("state space → transfer matrix")?;
         let m = StateSpace::new_strictly_proper(s.am.clone(), s.bm.clone(), s.cm.clone())
             .step("M(s)")?;
         let minv = TransferMatrix::from_ss(&m)
@@ -174,11 +172,13 @@ impl Transfers {
         let xin = TransferMatrix::from_ss(
             &StateSpace::new_strictly_proper(acl, Mat::identity(n, n), plant.c().clone())
                 .step("H_in(s)")?,
-        ).step("state space → transfer matrix")?;
+        )
+        .step("state space → transfer matrix")?;
         let xm = TransferMatrix::from_ss(
             &StateSpace::new_strictly_proper(s.am.clone(), &s.cm_pinv * plant.c(), s.cm.clone())
                 .step("H_in(s)")?,
-        ).step("state space → transfer matrix")?;
+        )
+        .step("state space → transfer matrix")?;
         let h_in = xin.sub(&xm).step("H_in(s) (3.16)")?;
         let s_h_in = s_times_h_in(&(plant.a() - plant.b() * &pr.f), plant.c(), s)?;
         t.c_minv = c_minv;
@@ -197,14 +197,18 @@ impl Transfers {
 impl Transfers {
     /// C(s)M⁻¹(s) as a minimal state space.
     fn c_minv_ss(&self, c_minv: &TransferMatrix) -> Result<StateSpace, DesignError> {
-        crate::sd_l1::transfer::as_state_space(&c_minv, "C(s)M⁻¹(s)")
+        crate::sd_l1::transfer::as_state_space(c_minv, "C(s)M⁻¹(s)")
     }
 
     /// M⁻¹(s) X(s) for a strictly proper X.
-    pub fn minv_times(&self, x: &TransferMatrix, what: &str) -> Result<TransferMatrix, DesignError> {
+    pub fn minv_times(
+        &self,
+        x: &TransferMatrix,
+        what: &str,
+    ) -> Result<TransferMatrix, DesignError> {
         match &self.m_inverse {
             Some(mi) => {
-                let xs = crate::sd_l1::transfer::as_state_space(&x, what)?;
+                let xs = crate::sd_l1::transfer::as_state_space(x, what)?;
                 TransferMatrix::from_ss(&mi.left(&xs, what)?).step(what)
             }
             None => compact(self.minv.mul(x).step(what)?, what),
@@ -212,10 +216,14 @@ impl Transfers {
     }
 
     /// X(s) M⁻¹(s) for a strictly proper X.
-    pub fn times_minv(&self, x: &TransferMatrix, what: &str) -> Result<TransferMatrix, DesignError> {
+    pub fn times_minv(
+        &self,
+        x: &TransferMatrix,
+        what: &str,
+    ) -> Result<TransferMatrix, DesignError> {
         match &self.m_inverse {
             Some(mi) => {
-                let xs = crate::sd_l1::transfer::as_state_space(&x, what)?;
+                let xs = crate::sd_l1::transfer::as_state_space(x, what)?;
                 TransferMatrix::from_ss(&mi.right(&xs, what)?).step(what)
             }
             None => compact(x.mul(&self.minv).step(what)?, what),
