@@ -4,6 +4,7 @@
 
 use super::design::Structure;
 use super::problem::SdL1Problem;
+use super::transfer::as_state_space;
 use super::transfer::{compact, Transfers};
 use crate::error::{Context, DesignError};
 use l1sd_lti::algebra::TransferMatrix;
@@ -14,7 +15,7 @@ use serde::Serialize;
 
 /// L1 norm of a proper transfer matrix; `None` when it is unstable (the norm is infinite).
 pub fn l1_of(t: &TransferMatrix, what: &str) -> Result<Option<f64>, DesignError> {
-    let ss = super::transfer::as_state_space(t, what)?;
+    let ss = as_state_space(t, what)?;
     match l1_norm(&ss) {
         Ok(v) => Ok(Some(v)),
         Err(LtiError::Unstable { .. }) => Ok(None),
@@ -110,7 +111,7 @@ impl Conditions {
         let b = pr.bounds;
         let q = s.q;
         let n = pr.plant.order();
-        let h1_ss = crate::sd_l1::transfer::as_state_space(&t.h1, "H1(s)")?;
+        let h1_ss = as_state_space(&t.h1, "H1(s)")?;
         let h1_poles = h1_ss.poles().step("poles of H1")?;
         let h1_stable = h1_poles.iter().all(|p| p.re < 0.0);
         let l_rho_r = l_delta(b.gamma1_bar, b.rho_r, b.k_delta, &pr.f);
@@ -129,7 +130,7 @@ impl Conditions {
             .sub(&h5_s_hin)
             .step("s(sI − A_p + B_pF)⁻¹ − sH5 H_in (3.23)")?;
         let s_h1_minv_hin =
-            t.h1.mul(&t.minv_times(&t.s_h_in, "M⁻¹ s H_in")?)
+            t.h1.mul(&t.minv.left_of(&t.s_h_in, "M⁻¹ s H_in")?)
                 .step("s H1 M⁻¹ H_in")?;
         let s_c_h1_minv_hin = t.c.mul(&s_h1_minv_hin).step("s C H1 M⁻¹ H_in")?;
         let xo = StateSpace::new_strictly_proper(
@@ -190,7 +191,7 @@ impl Conditions {
                 .step("H5 C_m (sI − A_m)⁻¹")?,
             "Ψ (3.29)",
         )?;
-        let psi_system = crate::sd_l1::transfer::as_state_space(&psi_tm, "Ψ (3.29)")?;
+        let psi_system = as_state_space(&psi_tm, "Ψ (3.29)")?;
         Ok(Conditions {
             transfers: t,
             h1_poles,

@@ -10,6 +10,7 @@
 //! realized the same way; (A_m, B_m, C_m) given explicitly are used as given.
 
 use super::problem::{Desired, SdL1Problem, SqrtChoice};
+use super::transfer::as_state_space;
 use crate::error::{Context, DesignError};
 use l1sd_lti::algebra::TransferMatrix;
 use l1sd_lti::balance::balanced_realization;
@@ -104,18 +105,13 @@ fn desired_realization(pr: &SdL1Problem) -> Result<StateSpace, DesignError> {
             ),
         ));
     }
-    // A transfer function realized through the descriptor algebra carries a rounding-level D;
-    // anything above 1e-10 of the gain scale ‖C‖‖B‖/‖A‖ is a real feedthrough.
-    let scale = l1sd_lti::linalg::norm_inf(sys.c()) * l1sd_lti::linalg::norm_inf(sys.b())
-        / l1sd_lti::linalg::norm_inf(sys.a()).max(f64::MIN_POSITIVE);
-    if l1sd_lti::linalg::norm_inf(sys.d()) > 1e-10 * scale.max(f64::MIN_POSITIVE) {
+    // A transfer function realized through the descriptor algebra carries a rounding-level D.
+    let Some(sys) = super::minv::strictly_proper(&sys)? else {
         return Err(DesignError::invalid(
             "[desired]",
             "M(s) must be strictly proper, (3.4)",
         ));
-    }
-    let sys = StateSpace::new_strictly_proper(sys.a().clone(), sys.b().clone(), sys.c().clone())
-        .step("[desired]")?;
+    };
     if sys.order() < q {
         return Err(DesignError::invalid(
             "[desired]",
@@ -208,11 +204,8 @@ impl Structure {
                         "C(s)M⁻¹(s) is improper, violating (3.21): the relative degree of C(s) must be at least that of M(s)",
                     ));
                 }
-                TransferMatrix::from_ss(&crate::sd_l1::transfer::as_state_space(
-                    &c_minv,
-                    "C(s)M⁻¹(s)",
-                )?)
-                .step("C(s)M⁻¹(s)")?
+                TransferMatrix::from_ss(&as_state_space(&c_minv, "C(s)M⁻¹(s)")?)
+                    .step("C(s)M⁻¹(s)")?
             }
         };
         let xm = StateSpace::new_strictly_proper(am.clone(), Mat::identity(nm, nm), cm.clone())
@@ -220,7 +213,7 @@ impl Structure {
         let o_tm = c_minv
             .mul(&TransferMatrix::from_ss(&xm).step("state space → transfer matrix")?)
             .step("O(s) (3.7)")?;
-        let o_min = crate::sd_l1::transfer::as_state_space(&o_tm, "O(s) (3.7)")?;
+        let o_min = as_state_space(&o_tm, "O(s) (3.7)")?;
         let o = if o_min.order() > 0 && o_min.is_stable().step("O(s)")? {
             balanced_realization(&o_min)
                 .step("O(s): balanced realization")?

@@ -12,6 +12,7 @@
 //! between proper systems: no improper intermediate reaches the minimal-realization step, which
 //! otherwise has to decide numerically that the polynomial parts cancel.
 
+use super::transfer::as_state_space;
 use crate::error::{Context, DesignError};
 use l1sd_lti::algebra::TransferMatrix;
 use l1sd_lti::linalg::{inverse, norm_inf, rcond};
@@ -57,7 +58,7 @@ fn tm(s: &StateSpace, what: &str) -> Result<TransferMatrix, DesignError> {
 
 /// Minimal proper realization of a product/sum of proper transfer matrices.
 pub fn ss(t: &TransferMatrix, what: &str) -> Result<StateSpace, DesignError> {
-    crate::sd_l1::transfer::as_state_space(t, what)
+    as_state_space(t, what)
 }
 
 impl MInverse {

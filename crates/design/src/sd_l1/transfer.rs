@@ -13,8 +13,8 @@ use l1sd_lti::{Mat, StateSpace};
 pub struct Transfers {
     /// C(s).
     pub c: TransferMatrix,
-    /// M⁻¹(s) (improper; descriptor form).
-    pub minv: TransferMatrix,
+    /// M⁻¹(s): exact Gs + R form when available, else the (improper) descriptor.
+    pub minv: InverseM,
     /// C(s)M⁻¹(s) (proper by (3.21)).
     pub c_minv: TransferMatrix,
     /// P(s) = C_p (sI − A_p + B_pF)⁻¹ B_p.
@@ -37,8 +37,6 @@ pub struct Transfers {
     pub h_in: TransferMatrix,
     /// s·H_in(s), realized exactly as a strictly proper system (see [`s_times_h_in`]).
     pub s_h_in: TransferMatrix,
-    /// M⁻¹ = G s + R when C_m B_m is nonsingular (exact products, see [`MInverse`]).
-    pub m_inverse: Option<MInverse>,
 }
 
 /// s·H_in(s) of (3.16), realized exactly.
@@ -51,7 +49,6 @@ pub struct Transfers {
 /// polynomial parts that forming s·H_in numerically would leave (Remark 3.1).
 pub fn s_times_h_in(acl: &Mat, cp: &Mat, s: &Structure) -> Result<TransferMatrix, DesignError> {
     let n = acl.nrows();
-    let nm = s.nm();
     let k = &s.cm_pinv * cp;
     let residue = cp - &s.cm * &k;
     let scale = l1sd_lti::linalg::norm_inf(cp).max(f64::MIN_POSITIVE);
@@ -64,7 +61,6 @@ pub fn s_times_h_in(acl: &Mat, cp: &Mat, s: &Structure) -> Result<TransferMatrix
     let a = l1sd_lti::linalg::block_diag(acl, &s.am);
     let b = l1sd_lti::linalg::vcat(&Mat::identity(n, n), &k);
     let c = l1sd_lti::linalg::hcat(&(cp * acl), &(-(&s.cm * &s.am)));
-    let _ = nm;
     TransferMatrix::from_ss(&StateSpace::new_strictly_proper(a, b, c).step("s·H_in(s)")?)
         .step("s·H_in(s)")
 }
@@ -118,24 +114,12 @@ impl Transfers {
             .step("M⁻¹(s)")?;
         let c = pr.filter.clone();
         let iq = TransferMatrix::identity(q);
-        let mut t = Transfers {
-            c: c.clone(),
-            minv,
-            c_minv: iq.clone(),
-            p: p.clone(),
-            h0: h0.clone(),
-            h1: iq.clone(),
-            h2: iq.clone(),
-            h3: iq.clone(),
-            h4: iq.clone(),
-            h5: iq.clone(),
-            g: iq.clone(),
-            h_in: iq.clone(),
-            s_h_in: iq.clone(),
-            m_inverse: MInverse::new(&m)?,
+        let minv = InverseM {
+            exact: MInverse::new(&m)?,
+            descriptor: minv,
         };
-        let c_minv = t.times_minv(&c, "C(s)M⁻¹(s)")?;
-        let minv_p = t.minv_times(&p, "M⁻¹(s)P(s)")?;
+        let c_minv = minv.right_of(&c, "C(s)M⁻¹(s)")?;
+        let minv_p = minv.left_of(&p, "M⁻¹(s)P(s)")?;
         let e = minv_p.sub(&iq).step("M⁻¹P − I")?;
         // H1 = (I + (M⁻¹P − I)C)⁻¹: the bracket is proper with D = I (C strictly proper), so its
         // inverse is formed in state space by the exact formula.
@@ -155,11 +139,11 @@ impl Transfers {
         )?;
         let h3 = compact(h1.mul(&minv_p).step("H3(s)")?, "H3(s)")?;
         let h4 = compact(h1.mul(&e).step("H4(s)")?, "H4(s)")?;
-        let h5 = t.times_minv(&h0ch1, "H5(s)")?;
+        let h5 = minv.right_of(&h0ch1, "H5(s)")?;
         let g = {
             let acl = plant.a() - plant.b() * &pr.f;
-            let cm_ss = t.c_minv_ss(&c_minv)?;
-            let cf = crate::sd_l1::transfer::as_state_space(&c, "C(s)")?;
+            let cm_ss = as_state_space(&c_minv, "C(s)M⁻¹(s)")?;
+            let cf = as_state_space(&c, "C(s)")?;
             TransferMatrix::from_ss(&super::minv::g_closed_loop(
                 &acl,
                 plant.b(),
@@ -181,52 +165,52 @@ impl Transfers {
         .step("state space → transfer matrix")?;
         let h_in = xin.sub(&xm).step("H_in(s) (3.16)")?;
         let s_h_in = s_times_h_in(&(plant.a() - plant.b() * &pr.f), plant.c(), s)?;
-        t.c_minv = c_minv;
-        t.h1 = h1;
-        t.h2 = h2;
-        t.h3 = h3;
-        t.h4 = h4;
-        t.h5 = h5;
-        t.g = g;
-        t.h_in = h_in;
-        t.s_h_in = s_h_in;
-        Ok(t)
+        Ok(Transfers {
+            c,
+            minv,
+            c_minv,
+            p,
+            h0,
+            h1,
+            h2,
+            h3,
+            h4,
+            h5,
+            g,
+            h_in,
+            s_h_in,
+        })
     }
 }
 
-impl Transfers {
-    /// C(s)M⁻¹(s) as a minimal state space.
-    fn c_minv_ss(&self, c_minv: &TransferMatrix) -> Result<StateSpace, DesignError> {
-        crate::sd_l1::transfer::as_state_space(c_minv, "C(s)M⁻¹(s)")
-    }
+/// M⁻¹(s) with its products: exact through M⁻¹ = Gs + R ([`MInverse`]) when C_m B_m is
+/// nonsingular, else through the descriptor algebra.
+#[derive(Debug, Clone)]
+pub struct InverseM {
+    /// The exact decomposition (first case of Assumption 3.2).
+    pub exact: Option<MInverse>,
+    /// M⁻¹(s) in descriptor form (improper).
+    pub descriptor: TransferMatrix,
+}
 
+impl InverseM {
     /// M⁻¹(s) X(s) for a strictly proper X.
-    pub fn minv_times(
-        &self,
-        x: &TransferMatrix,
-        what: &str,
-    ) -> Result<TransferMatrix, DesignError> {
-        match &self.m_inverse {
+    pub fn left_of(&self, x: &TransferMatrix, what: &str) -> Result<TransferMatrix, DesignError> {
+        match &self.exact {
             Some(mi) => {
-                let xs = crate::sd_l1::transfer::as_state_space(x, what)?;
-                TransferMatrix::from_ss(&mi.left(&xs, what)?).step(what)
+                TransferMatrix::from_ss(&mi.left(&as_state_space(x, what)?, what)?).step(what)
             }
-            None => compact(self.minv.mul(x).step(what)?, what),
+            None => compact(self.descriptor.mul(x).step(what)?, what),
         }
     }
 
     /// X(s) M⁻¹(s) for a strictly proper X.
-    pub fn times_minv(
-        &self,
-        x: &TransferMatrix,
-        what: &str,
-    ) -> Result<TransferMatrix, DesignError> {
-        match &self.m_inverse {
+    pub fn right_of(&self, x: &TransferMatrix, what: &str) -> Result<TransferMatrix, DesignError> {
+        match &self.exact {
             Some(mi) => {
-                let xs = crate::sd_l1::transfer::as_state_space(x, what)?;
-                TransferMatrix::from_ss(&mi.right(&xs, what)?).step(what)
+                TransferMatrix::from_ss(&mi.right(&as_state_space(x, what)?, what)?).step(what)
             }
-            None => compact(x.mul(&self.minv).step(what)?, what),
+            None => compact(x.mul(&self.descriptor).step(what)?, what),
         }
     }
 }
